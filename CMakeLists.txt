@@ -16,6 +16,11 @@ option(WETGRAN_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSaniti
 option(WETGRAN_BENCHMARKS "Build the Google Benchmark micro-benchmarks" ON)
 
 add_compile_options(-Wall -Wextra)
+# The contact law is vectorised by the compiler only if sqrt need not set errno (a branch to libm
+# for a negative argument) and comparisons may be if-converted (no trapping FP): the code never
+# reads errno nor unmasks FP exceptions. Neither flag changes a single result bit (no
+# reassociation, unlike -ffast-math). docs/performance.md.
+add_compile_options(-fno-math-errno -fno-trapping-math)
 if(CMAKE_BUILD_TYPE STREQUAL "Release")
   add_compile_options(-O3)
   if(WETGRAN_NATIVE)

@@ -2,6 +2,7 @@
 add_library(wetgran_engine STATIC
   wetgran/neighbor/cell_list.cpp
   wetgran/neighbor/verlet_list.cpp
+  wetgran/neighbor/spatial_order.cpp
   wetgran/engine/simulation.cpp
   wetgran/engine/packing.cpp
 )

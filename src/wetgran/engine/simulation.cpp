@@ -9,6 +9,7 @@
 #include "wetgran/engine/numerical_blow_up.hpp"
 #include "wetgran/integrate/time_step.hpp"
 #include "wetgran/integrate/velocity_verlet.hpp"
+#include "wetgran/neighbor/spatial_order.hpp"
 
 namespace wetgran {
 namespace {
@@ -48,7 +49,7 @@ Simulation::Simulation(const SimulationParameters& params, Particles grains, Lee
     grains_.velocity[a] = Vec3{gammadot * (grains_.position[a].y - centre), 0.0, 0.0};
     grains_.spin[a] = Vec3{};
   }
-  verlet_.build(grains_, cell_, 0.0, pairs_);
+  rebuild_neighbors(0.0);
   compute_forces();
 }
 
@@ -114,6 +115,18 @@ void Simulation::check_health(double largest_step, std::size_t fastest) const {
           pairs_.i[deepest_pair_]);
 }
 
+std::vector<std::uint32_t> Simulation::rebuild_neighbors(double time) {
+  std::vector<std::uint32_t> new_index;
+  if (options_.spatial_sort) {
+    new_index = renumber_grains(spatial_order(grains_.position, cell_, verlet_.radius()), grains_, pairs_);
+  } else {
+    new_index.resize(grains_.size());
+    for (std::size_t a = 0; a < new_index.size(); ++a) new_index[a] = static_cast<std::uint32_t>(a);
+  }
+  verlet_.build(grains_, cell_, time, pairs_);
+  return new_index;
+}
+
 void Simulation::step() {
   using clock = std::chrono::steady_clock;
   const auto t0 = clock::now();
@@ -136,7 +149,7 @@ void Simulation::step() {
   const auto t1 = clock::now();
   std::size_t fastest = 0;
   const double largest_step = verlet_.track(grains_, cell_, dt_, fastest);
-  if (verlet_.needs_rebuild(cell_, time())) verlet_.build(grains_, cell_, time(), pairs_);
+  if (verlet_.needs_rebuild(cell_, time())) fastest = rebuild_neighbors(time())[fastest];
   const auto t2 = clock::now();
   compute_forces();
   const auto t3 = clock::now();

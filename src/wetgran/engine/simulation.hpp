@@ -33,6 +33,9 @@ struct SimulationOptions {
   double max_deflection = 0.05;  ///< an overlap beyond this (in a) is a blow-up
   bool affine_start = true;      ///< start from v = gammadot (x_2 - L2/2) e_1, w = 0 (false: keep given)
   int threads = 1;               ///< threads of the pair loop; results agree to round-off
+  /// Renumber the grains along the cell-list bins at each neighbour-list rebuild (locality of
+  /// the pair loop; neighbor/spatial_order.hpp). Grains keep their ids either way.
+  bool spatial_sort = true;
 };
 
 /// Wall time spent in each part of the step, in s (docs/performance.md).
@@ -77,6 +80,9 @@ class Simulation {
 
  private:
   void compute_forces();
+  /// Renumbers the grains (options_.spatial_sort) and rebuilds the Verlet list; returns the new
+  /// index of each old grain index.
+  std::vector<std::uint32_t> rebuild_neighbors(double time);
   void check_health(double largest_step, std::size_t fastest) const;
 
   SimulationParameters params_;

@@ -58,24 +58,30 @@ struct HertzMindlin {
   ///   delta: deflection -h > 0; n: unit normal from j to i; v_rel: relative velocity V at the
   ///   contact point (i with respect to j); spin_n: the pair's mean spin (w_i + w_j)/2 . n;
   ///   dt: time step. history is updated in place.
+  /// Branch-free (every condition is a select on values computed anyway), so that the batched
+  /// pair loop (interact/contact_batch.hpp) vectorises it; each select gives the same bits as the
+  /// branch it replaces.
   ContactForces evaluate(double delta, const Vec3& n, const Vec3& v_rel, double spin_n, double dt,
                          ContactHistory& history) const {
     Vec3 ft = history.tangential_force;
     // 1. Objectivity: carry F_T with the pair's rigid motion, keeping its norm: project on the
     //    plane normal to the new n, rotate by the angle spin_n dt about n, rescale to the old
     //    norm. cos and sin by their Taylor series: the angle is ~1e-4, the error ~angle^5.
+    //    A zero F_T (a new contact) stays zero through all of it.
     const double ft_norm2 = norm2(ft);
-    if (ft_norm2 > 0.0) {
-      ft -= dot(ft, n) * n;
-      const double angle = spin_n * dt, angle2 = angle * angle;
-      const double c = 1.0 - angle2 * (0.5 - angle2 / 24.0), s = angle * (1.0 - angle2 / 6.0);
-      ft = c * ft + s * cross(n, ft);
-      const double carried2 = norm2(ft);
-      if (carried2 > 0.0) ft *= std::sqrt(ft_norm2 / carried2);
-    }
-    // 2. No spurious energy on unloading: K_T scales as delta^(1/2).
+    ft -= dot(ft, n) * n;
+    const double angle = spin_n * dt, angle2 = angle * angle;
+    const double c = 1.0 - angle2 * (0.5 - angle2 / 24.0), s = angle * (1.0 - angle2 / 6.0);
+    ft = c * ft + s * cross(n, ft);
+    const double carried2 = norm2(ft);
+    ft *= std::sqrt(ft_norm2 / (carried2 > 0.0 ? carried2 : 1.0));
+    // 2. No spurious energy on unloading: K_T scales as delta^(1/2). The factor is
+    //    sqrt(delta / delta_previous) when unloading and exactly 1 otherwise (also at first touch,
+    //    where delta_previous = 0, and at delta = delta_previous = 0).
+    const double loaded = std::max(history.previous_deflection, delta);
+    const double unloading = std::sqrt(delta / loaded);
+    ft *= loaded > 0.0 ? unloading : 1.0;
     const double root = std::sqrt(diameter * delta);  // sqrt(a delta)
-    if (delta < history.previous_deflection) ft *= std::sqrt(delta / history.previous_deflection);
     // 3. Incremental elastic tangential displacement.
     const double kn = 0.5 * etilde * root;  // K_N
     const double vn = dot(v_rel, n);
@@ -84,12 +90,10 @@ struct HertzMindlin {
     // 4. Coulomb, on the elastic normal force only.
     const double fe = etilde / 3.0 * root * delta;  // F_N^e
     const double limit = mu * fe;
-    bool sliding = false;
     const double ft2 = norm2(ft);
-    if (ft2 > limit * limit) {
-      ft *= limit / std::sqrt(ft2);
-      sliding = true;
-    }
+    const bool sliding = ft2 > limit * limit;
+    const double cap = limit / std::sqrt(std::max(ft2, limit * limit));  // = limit/|F_T| if sliding
+    ft *= sliding ? cap : 1.0;
     const double cn = 2.0 * zeta * std::sqrt(reduced_mass * kn);
     const double fv = std::max(-cn * vn, -fe);  // the repulsive sum stays >= 0
     history.tangential_force = ft;

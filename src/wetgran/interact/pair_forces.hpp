@@ -8,6 +8,7 @@
 
 #include "wetgran/cell/lees_edwards_cell.hpp"
 #include "wetgran/interact/capillary_laws.hpp"
+#include "wetgran/interact/contact_batch.hpp"
 #include "wetgran/interact/hertz_mindlin.hpp"
 #include "wetgran/state/interaction_events.hpp"
 #include "wetgran/state/pair_store.hpp"
@@ -40,6 +41,11 @@ struct PairLoopInput {
 /// (arrays indexed by grain), per-pair results and history are written to `pairs`, contact and
 /// bridge ends appended to `ended` (if not null), the virial and diagnostics added to `result`.
 /// Pairs beyond the interaction range cost a distance test and nothing else.
+///
+/// The list is walked in stretches: a scalar pass finds the pairs in range, keeps the books of
+/// contacts and bridges that form or end (in pair order), applies the distant bridges' forces and
+/// gathers the contacts into a ContactBatch; the contact law then runs on the whole batch
+/// (vectorised, contact_batch.hpp), and a last pass scatters its forces and history.
 template <class Law>
 void pair_forces_range(const PairLoopInput& in, const Law& law, const LeesEdwardsCell& cell,
                        const Particles& grains, PairStore& pairs, std::size_t begin, std::size_t end,
@@ -74,105 +80,133 @@ void pair_forces_range(const PairLoopInput& in, const Law& law, const LeesEdward
   double* capillary = pairs.capillary.data();
   double largest_deflection = result.largest_deflection;
   std::size_t deepest_pair = result.deepest_pair;
-  double v00 = 0, v01 = 0, v02 = 0, v10 = 0, v11 = 0, v12 = 0, v20 = 0, v21 = 0, v22 = 0;
+  BatchVirial virial;
+  ContactBatch batch;
 
-  for (std::size_t k = begin; k < end; ++k) {
-    const std::uint32_t i = pi[k], j = pj[k];
-    int image_y = 0;
-    const Vec3 d = box.nearest_image_in_cell(position[i] - position[j], image_y);
-    const double dist2 = norm2(d);
-    std::uint8_t flags = pflags[k];
-    if (dist2 > range2) {
-      if (flags != 0) {  // the pair just left the interaction range: close what it carried
-        if (ended) {
-          if (flags & PairFlag::touching)
-            ended->push_back({InteractionEnd::contact, id[i], id[j], contact_birth[k], time});
-          if (flags & PairFlag::bridged)
-            ended->push_back({InteractionEnd::bridge, id[i], id[j], bridge_birth[k], time});
+  for (std::size_t k = begin; k < end;) {
+    std::size_t nc = 0;
+    for (; k < end && nc < ContactBatch::capacity; ++k) {
+      const std::uint32_t i = pi[k], j = pj[k];
+      int image_y = 0;
+      const Vec3 d = box.nearest_image_in_cell(position[i] - position[j], image_y);
+      const double dist2 = norm2(d);
+      std::uint8_t flags = pflags[k];
+      if (dist2 > range2) {
+        if (flags != 0) {  // the pair just left the interaction range: close what it carried
+          if (ended) {
+            if (flags & PairFlag::touching)
+              ended->push_back({InteractionEnd::contact, id[i], id[j], contact_birth[k], time});
+            if (flags & PairFlag::bridged)
+              ended->push_back({InteractionEnd::bridge, id[i], id[j], bridge_birth[k], time});
+          }
+          pflags[k] = 0;
+          tangential[k] = Vec3{};
+          previous[k] = 0.0;
+          normal_elastic[k] = normal_viscous[k] = capillary[k] = 0.0;
         }
-        pflags[k] = 0;
+        continue;
+      }
+      const double dist = std::sqrt(dist2);
+      const double h = dist - a;
+      const bool was_touching = flags & PairFlag::touching;
+      const bool touching = h <= 0.0;
+      if (touching) {
+        Vec3 ft = tangential[k];
+        double delta_before = previous[k];
+        if (!was_touching) {
+          ft = Vec3{};
+          delta_before = 0.0;
+          contact_birth[k] = time;
+        }
+        Vec3 dv = velocity[i] - velocity[j];
+        dv.x -= image_y * image_velocity;
+        dv.y += dilation_rate * d.y;
+        const Vec3 spin_sum = spin[i] + spin[j];
+        batch.pair[nc] = static_cast<std::uint32_t>(k);
+        batch.i[nc] = i;
+        batch.j[nc] = j;
+        batch.dx[nc] = d.x;
+        batch.dy[nc] = d.y;
+        batch.dz[nc] = d.z;
+        batch.dist[nc] = dist;
+        batch.dvx[nc] = dv.x;
+        batch.dvy[nc] = dv.y;
+        batch.dvz[nc] = dv.z;
+        batch.wx[nc] = spin_sum.x;
+        batch.wy[nc] = spin_sum.y;
+        batch.wz[nc] = spin_sum.z;
+        batch.ftx[nc] = ft.x;
+        batch.fty[nc] = ft.y;
+        batch.ftz[nc] = ft.z;
+        batch.previous[nc] = delta_before;
+        batch.capillary[nc] = 0.0;
+        if (-h > largest_deflection) {
+          largest_deflection = -h;
+          deepest_pair = k;
+        }
+        flags |= PairFlag::touching;
+      } else if (was_touching) {
+        if (ended)
+          ended->push_back({InteractionEnd::contact, id[i], id[j], contact_birth[k], time});
         tangential[k] = Vec3{};
         previous[k] = 0.0;
-        normal_elastic[k] = normal_viscous[k] = capillary[k] = 0.0;
+        normal_elastic[k] = normal_viscous[k] = 0.0;
+        flags &= static_cast<std::uint8_t>(~PairFlag::touching);
       }
-      continue;
-    }
-    const double dist = std::sqrt(dist2);
-    const double h = dist - a;
-    const Vec3 n = d * (1.0 / dist);
-    const bool was_touching = flags & PairFlag::touching;
 
-    double fn = 0.0;
-    Vec3 ft{};
-    if (h <= 0.0) {
-      ContactHistory history{tangential[k], previous[k]};
-      if (!was_touching) {
-        history = ContactHistory{};
-        contact_birth[k] = time;
+      if constexpr (wet) {
+        const bool was_bridged = flags & PairFlag::bridged;
+        double fcap = 0.0;
+        if (bridge_rule.bridged_after(was_bridged, h)) {
+          if (!was_bridged) bridge_birth[k] = time;
+          fcap = capillary_law.force(h);
+          flags |= PairFlag::bridged;
+        } else if (was_bridged) {
+          if (ended)
+            ended->push_back({InteractionEnd::bridge, id[i], id[j], bridge_birth[k], time});
+          flags &= static_cast<std::uint8_t>(~PairFlag::bridged);
+        }
+        capillary[k] = fcap;
+        if (touching) {
+          batch.capillary[nc] = fcap;
+        } else if (flags & PairFlag::bridged) {  // a distant bridge pulls along n only: no torque
+          const Vec3 f = fcap * (d * (1.0 / dist));
+          force[i] += f;
+          force[j] -= f;
+          virial.v00 += f.x * d.x; virial.v01 += f.x * d.y; virial.v02 += f.x * d.z;
+          virial.v10 += f.y * d.x; virial.v11 += f.y * d.y; virial.v12 += f.y * d.z;
+          virial.v20 += f.z * d.x; virial.v21 += f.z * d.y; virial.v22 += f.z * d.z;
+        }
+      } else {
+        (void)capillary_law;
       }
-      Vec3 dv = velocity[i] - velocity[j];
-      dv.x -= image_y * image_velocity;
-      dv.y += dilation_rate * d.y;
-      const Vec3 spin_sum = spin[i] + spin[j];
-      const Vec3 v_rel = dv - (0.5 * dist) * cross(spin_sum, n);  // contact_point_velocity
-      const ContactForces cf = contact.evaluate(-h, n, v_rel, 0.5 * dot(spin_sum, n), dt, history);
-      tangential[k] = history.tangential_force;
-      previous[k] = history.previous_deflection;
-      normal_elastic[k] = cf.normal_elastic;
-      normal_viscous[k] = cf.normal_viscous;
-      fn = cf.normal_elastic + cf.normal_viscous;
-      ft = cf.tangential;
-      if (-h > largest_deflection) {
-        largest_deflection = -h;
-        deepest_pair = k;
-      }
-      flags |= PairFlag::touching;
-    } else if (was_touching) {
-      if (ended)
-        ended->push_back({InteractionEnd::contact, id[i], id[j], contact_birth[k], time});
-      tangential[k] = Vec3{};
-      previous[k] = 0.0;
-      normal_elastic[k] = normal_viscous[k] = 0.0;
-      flags &= static_cast<std::uint8_t>(~PairFlag::touching);
+      pflags[k] = flags;
+      if (touching) ++nc;
     }
 
-    double fcap = 0.0;
-    if constexpr (wet) {
-      const bool was_bridged = flags & PairFlag::bridged;
-      const bool bridged = bridge_rule.bridged_after(was_bridged, h);
-      if (bridged) {
-        if (!was_bridged) bridge_birth[k] = time;
-        fcap = capillary_law.force(h);
-        flags |= PairFlag::bridged;
-      } else if (was_bridged) {
-        if (ended)
-          ended->push_back({InteractionEnd::bridge, id[i], id[j], bridge_birth[k], time});
-        flags &= static_cast<std::uint8_t>(~PairFlag::bridged);
-      }
-      capillary[k] = fcap;
-    } else {
-      (void)capillary_law;
-    }
-    pflags[k] = flags;
-    if (flags == 0) continue;
+    batch.size = nc;
+    evaluate_contacts(contact, dt, batch, virial);
 
-    const Vec3 f = (fn + fcap) * n + ft;
-    force[i] += f;
-    force[j] -= f;
-    if (flags & PairFlag::touching) {  // a distant bridge pulls along n only: no torque
-      const Vec3 t = (-0.5 * dist) * cross(n, ft);  // contact_torque
+    for (std::size_t c = 0; c < nc; ++c) {
+      const std::size_t p = batch.pair[c];
+      const std::uint32_t i = batch.i[c], j = batch.j[c];
+      tangential[p] = Vec3{batch.ftx[c], batch.fty[c], batch.ftz[c]};
+      previous[p] = batch.previous[c];
+      normal_elastic[p] = batch.normal_elastic[c];
+      normal_viscous[p] = batch.normal_viscous[c];
+      const Vec3 f{batch.fx[c], batch.fy[c], batch.fz[c]};
+      const Vec3 t{batch.tx[c], batch.ty[c], batch.tz[c]};
+      force[i] += f;
+      force[j] -= f;
       torque[i] += t;
       torque[j] += t;
     }
-    v00 += f.x * d.x; v01 += f.x * d.y; v02 += f.x * d.z;
-    v10 += f.y * d.x; v11 += f.y * d.y; v12 += f.y * d.z;
-    v20 += f.z * d.x; v21 += f.z * d.y; v22 += f.z * d.z;
   }
   result.largest_deflection = largest_deflection;
   result.deepest_pair = deepest_pair;
-  result.virial[0][0] += v00; result.virial[0][1] += v01; result.virial[0][2] += v02;
-  result.virial[1][0] += v10; result.virial[1][1] += v11; result.virial[1][2] += v12;
-  result.virial[2][0] += v20; result.virial[2][1] += v21; result.virial[2][2] += v22;
+  result.virial[0][0] += virial.v00; result.virial[0][1] += virial.v01; result.virial[0][2] += virial.v02;
+  result.virial[1][0] += virial.v10; result.virial[1][1] += virial.v11; result.virial[1][2] += virial.v12;
+  result.virial[2][0] += virial.v20; result.virial[2][1] += virial.v21; result.virial[2][2] += virial.v22;
 }
 
 /// The whole pair loop on one thread, adding into grains.force and grains.torque.
