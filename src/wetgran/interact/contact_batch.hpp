@@ -38,7 +38,8 @@ struct BatchVirial {
 /// added to `virial`. The contact point is at d/2 from each centre (hertz_mindlin.hpp).
 /// GCC vectorises this loop by itself given -fno-math-errno and -fno-trapping-math (CMakeLists);
 /// an `omp simd` pragma would privatise the Vec3 temporaries into per-lane arrays and defeat it.
-inline void evaluate_contacts(const HertzMindlin& contact, double dt, ContactBatch& b,
+/// flatten: the law must be inlined into the loop for it to vectorise, whatever the caller.
+[[gnu::flatten]] inline void evaluate_contacts(const HertzMindlin& contact, double dt, ContactBatch& b,
                               BatchVirial& virial) {
   double v00 = 0, v01 = 0, v02 = 0, v10 = 0, v11 = 0, v12 = 0, v20 = 0, v21 = 0, v22 = 0;
   const std::size_t size = b.size;

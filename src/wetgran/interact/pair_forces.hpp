@@ -2,6 +2,7 @@
 // The one pair loop that runs every interaction law (HOOMD-style: one generic loop, small
 // evaluators). The capillary law is a template parameter resolved once per step by std::visit,
 // never per pair.
+#include <algorithm>
 #include <cstddef>
 #include <type_traits>
 #include <vector>
@@ -83,29 +84,57 @@ void pair_forces_range(const PairLoopInput& in, const Law& law, const LeesEdward
   BatchVirial virial;
   ContactBatch batch;
 
-  for (std::size_t k = begin; k < end;) {
-    std::size_t nc = 0;
-    for (; k < end && nc < ContactBatch::capacity; ++k) {
+  // Pairs found in range by the first pass of a stretch: index and nearest-image separation.
+  constexpr std::size_t stretch = ContactBatch::capacity;
+  std::uint32_t near_pair[stretch], leaving_pair[stretch];
+  int near_image[stretch];
+  double near_x[stretch], near_y[stretch], near_z[stretch], near_dist2[stretch];
+
+  for (std::size_t k0 = begin; k0 < end; k0 += stretch) {
+    const std::size_t k1 = std::min(end, k0 + stretch);
+    // 1. Distances. Most listed pairs are out of range and interleaved at random with the others:
+    //    they are dropped without a branch (the slot is overwritten), so that the test costs no
+    //    mispredictions. Pairs that just left the range are listed the same way.
+    std::size_t n_near = 0, n_leaving = 0;
+    for (std::size_t k = k0; k < k1; ++k) {
       const std::uint32_t i = pi[k], j = pj[k];
       int image_y = 0;
       const Vec3 d = box.nearest_image_in_cell(position[i] - position[j], image_y);
       const double dist2 = norm2(d);
-      std::uint8_t flags = pflags[k];
-      if (dist2 > range2) {
-        if (flags != 0) {  // the pair just left the interaction range: close what it carried
-          if (ended) {
-            if (flags & PairFlag::touching)
-              ended->push_back({InteractionEnd::contact, id[i], id[j], contact_birth[k], time});
-            if (flags & PairFlag::bridged)
-              ended->push_back({InteractionEnd::bridge, id[i], id[j], bridge_birth[k], time});
-          }
-          pflags[k] = 0;
-          tangential[k] = Vec3{};
-          previous[k] = 0.0;
-          normal_elastic[k] = normal_viscous[k] = capillary[k] = 0.0;
-        }
-        continue;
+      near_pair[n_near] = static_cast<std::uint32_t>(k);
+      near_image[n_near] = image_y;
+      near_x[n_near] = d.x;
+      near_y[n_near] = d.y;
+      near_z[n_near] = d.z;
+      near_dist2[n_near] = dist2;
+      const bool in_range = dist2 <= range2;
+      n_near += in_range;
+      leaving_pair[n_leaving] = static_cast<std::uint32_t>(k);
+      n_leaving += !in_range & (pflags[k] != 0);
+    }
+    for (std::size_t q = 0; q < n_leaving; ++q) {  // these just left the range: close what they carried
+      const std::size_t k = leaving_pair[q];
+      const std::uint8_t flags = pflags[k];
+      if (ended) {
+        if (flags & PairFlag::touching)
+          ended->push_back({InteractionEnd::contact, id[pi[k]], id[pj[k]], contact_birth[k], time});
+        if (flags & PairFlag::bridged)
+          ended->push_back({InteractionEnd::bridge, id[pi[k]], id[pj[k]], bridge_birth[k], time});
       }
+      pflags[k] = 0;
+      tangential[k] = Vec3{};
+      previous[k] = 0.0;
+      normal_elastic[k] = normal_viscous[k] = capillary[k] = 0.0;
+    }
+    // 2. The pairs in range: books of contacts and bridges, distant bridges, contacts gathered.
+    std::size_t nc = 0;
+    for (std::size_t q = 0; q < n_near; ++q) {
+      const std::size_t k = near_pair[q];
+      const std::uint32_t i = pi[k], j = pj[k];
+      const int image_y = near_image[q];
+      const Vec3 d{near_x[q], near_y[q], near_z[q]};
+      const double dist2 = near_dist2[q];
+      std::uint8_t flags = pflags[k];
       const double dist = std::sqrt(dist2);
       const double h = dist - a;
       const bool was_touching = flags & PairFlag::touching;
