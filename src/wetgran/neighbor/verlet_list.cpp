@@ -38,6 +38,7 @@ void VerletList::build(const Particles& grains, const LeesEdwardsCell& cell, dou
   lost_history_ += static_cast<long>(carry_history(pairs, fresh));
   pairs = std::move(fresh);
   displacement_.assign(grains.size(), Vec3{});
+  largest_displacement2_ = 0.0;
   build_time_ = time;
   build_L2_ = cell.L2();
   ++builds_;
@@ -47,13 +48,14 @@ double VerletList::track(const Particles& grains, const LeesEdwardsCell& cell, d
                          std::size_t& fastest) {
   const double gammadot = cell.shear_rate();
   const double centre = 0.5 * cell.L2();
-  double largest2 = 0.0;
+  double largest2 = 0.0, largest_displacement2 = 0.0;
   fastest = 0;
   for (std::size_t a = 0; a < grains.size(); ++a) {
     Vec3 step = grains.velocity[a];
     step.x -= gammadot * (grains.position[a].y - centre);
     step *= dt;
     displacement_[a] += step;
+    largest_displacement2 = std::max(largest_displacement2, norm2(displacement_[a]));
     const double s2 = norm2(step);
     // `!(s2 <= largest2)` also catches NaN velocities.
     if (!(s2 <= largest2)) {
@@ -61,12 +63,12 @@ double VerletList::track(const Particles& grains, const LeesEdwardsCell& cell, d
       fastest = a;
     }
   }
+  largest_displacement2_ = largest_displacement2;
   return std::sqrt(largest2);
 }
 
 bool VerletList::needs_rebuild(const LeesEdwardsCell& cell, double time) const {
-  double largest2 = 0.0;
-  for (const Vec3& u : displacement_) largest2 = std::max(largest2, norm2(u));
+  const double largest2 = largest_displacement2_;
   const double affine = std::abs(cell.shear_rate()) * (time - build_time_) * radius();
   const double dilation = std::abs(cell.L2() / build_L2_ - 1.0) * radius();
   return 2.0 * std::sqrt(largest2) + affine + dilation > skin_;

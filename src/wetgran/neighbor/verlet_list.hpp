@@ -3,6 +3,7 @@
 // rebuilt only when some pair's separation could have changed by more than the skin since the
 // last build: twice the largest non-affine displacement, plus the affine shear drift across the
 // list radius (gammadot * elapsed time * radius), plus the servo's change of L2 across it.
+#include <algorithm>
 #include <cstddef>
 #include <vector>
 
@@ -30,7 +31,7 @@ class VerletList {
 
   /// Add one step's non-affine displacement (v - gammadot (x_2 - L2/2) e_1) dt of every grain;
   /// returns the largest single-step displacement of any grain (a blow-up diagnostic) and the
-  /// grain that made it.
+  /// grain that made it. Also keeps the largest displacement since the build, for needs_rebuild.
   double track(const Particles& grains, const LeesEdwardsCell& cell, double dt,
                std::size_t& fastest);
 
@@ -48,6 +49,8 @@ class VerletList {
   }
   void restore(const Tracking& t) {
     displacement_ = t.displacement;
+    largest_displacement2_ = 0.0;
+    for (const Vec3& u : displacement_) largest_displacement2_ = std::max(largest_displacement2_, norm2(u));
     build_time_ = t.build_time;
     build_L2_ = t.build_L2;
     builds_ = t.builds;
@@ -57,6 +60,7 @@ class VerletList {
   double range_ = 1.0;
   double skin_ = 0.1;
   std::vector<Vec3> displacement_;
+  double largest_displacement2_ = 0.0;  ///< max over grains of |displacement|^2
   double build_time_ = 0.0;
   double build_L2_ = 1.0;
   long builds_ = 0;
