@@ -10,6 +10,7 @@
 #include "wetgran/integrate/time_step.hpp"
 #include "wetgran/integrate/velocity_verlet.hpp"
 #include "wetgran/neighbor/spatial_order.hpp"
+#include "wetgran/state/grain_blocks.hpp"
 
 namespace wetgran {
 namespace {
@@ -79,8 +80,8 @@ SimulationState Simulation::state() const {
 
 double Simulation::measured_sigma_22() const {
   // The mean flow is along 1, so v_2 is all fluctuation.
-  double kinetic = 0.0;
-  for (const Vec3& v : grains_.velocity) kinetic += v.y * v.y;
+  const Vec3* v = grains_.velocity.data();
+  const double kinetic = sum_over_grains(grains_.size(), options_.threads, [v](std::size_t a) { return v[a].y * v[a].y; });
   return (virial_[1][1] + Particles::mass * kinetic) / cell_.volume();
 }
 
@@ -132,7 +133,7 @@ void Simulation::step() {
   const auto t0 = clock::now();
   const double half = 0.5 * dt_;
   const double area = cell_.L1() * cell_.L3();
-  kick(grains_, half);
+  kick(grains_, half, options_.threads);
   double y_scale = 1.0;
   if (options_.servo) {
     servo_.kick(measured_sigma_22(), area, half);
@@ -144,17 +145,17 @@ void Simulation::step() {
   } else {
     cell_.advance(dt_);
   }
-  drift(grains_, cell_, dt_, y_scale);
+  drift(grains_, cell_, dt_, y_scale, options_.threads);
   ++steps_;
   const auto t1 = clock::now();
   std::size_t fastest = 0;
-  const double largest_step = verlet_.track(grains_, cell_, dt_, fastest);
+  const double largest_step = verlet_.track(grains_, cell_, dt_, fastest, options_.threads);
   if (verlet_.needs_rebuild(cell_, time())) fastest = rebuild_neighbors(time())[fastest];
   const auto t2 = clock::now();
   compute_forces();
   const auto t3 = clock::now();
   check_health(largest_step, fastest);
-  kick(grains_, half);
+  kick(grains_, half, options_.threads);
   if (options_.servo) servo_.kick(measured_sigma_22(), area, half);
   const auto t4 = clock::now();
   const auto seconds = [](auto d) { return std::chrono::duration<double>(d).count(); };

@@ -6,6 +6,7 @@
 // run for a given count.
 #include <omp.h>
 
+#include <algorithm>
 #include <vector>
 
 #include "wetgran/interact/pair_forces.hpp"
@@ -31,27 +32,35 @@ class ThreadedPairLoop {
     force_.resize(static_cast<std::size_t>(T));
     torque_.resize(static_cast<std::size_t>(T));
     ended_.resize(static_cast<std::size_t>(T));
+    lowest_.assign(static_cast<std::size_t>(T), 0);
     partial_.assign(static_cast<std::size_t>(T), PairLoopResult{});
+    // Each thread clears and finally sums the forces of its own block of grains (the same blocks
+    // as the integrator's), so that grain data moves between cores only for pairs that straddle
+    // two blocks. Thread u > 0 adds into a buffer that it needs only from the lowest grain of its
+    // pairs on: pairs are sorted by i, and j > i.
 #pragma omp parallel num_threads(T)
     {
       const auto t = static_cast<std::size_t>(omp_get_thread_num());
+      const std::size_t begin = n_pairs * t / T, end = n_pairs * (t + 1) / T;
+      const std::size_t g0 = n_grains * t / T, g1 = n_grains * (t + 1) / T;
+      for (std::size_t a = g0; a < g1; ++a) grains.force[a] = grains.torque[a] = Vec3{};
       Vec3* f = grains.force.data();
       Vec3* tq = grains.torque.data();
       if (t > 0) {
         force_[t].resize(n_grains);
         torque_[t].resize(n_grains);
+        lowest_[t] = begin < end ? pairs.i[begin] : n_grains;
+        for (std::size_t a = lowest_[t]; a < n_grains; ++a) force_[t][a] = torque_[t][a] = Vec3{};
         f = force_[t].data();
         tq = torque_[t].data();
       }
-      for (std::size_t a = 0; a < n_grains; ++a) f[a] = tq[a] = Vec3{};
       ended_[t].clear();
-      const std::size_t begin = n_pairs * t / T, end = n_pairs * (t + 1) / T;
+#pragma omp barrier
       pair_forces_range(in, law, cell, grains, pairs, begin, end, f, tq, events.enabled ? &ended_[t] : nullptr,
                         partial_[t]);
 #pragma omp barrier
-      const std::size_t g0 = n_grains * t / T, g1 = n_grains * (t + 1) / T;
-      for (std::size_t a = g0; a < g1; ++a)
-        for (std::size_t u = 1; u < static_cast<std::size_t>(T); ++u) {
+      for (std::size_t u = 1; u < static_cast<std::size_t>(T); ++u)
+        for (std::size_t a = std::max(g0, lowest_[u]); a < g1; ++a) {
           grains.force[a] += force_[u][a];
           grains.torque[a] += torque_[u][a];
         }
@@ -73,6 +82,7 @@ class ThreadedPairLoop {
   std::vector<std::vector<Vec3>> force_, torque_;
   std::vector<std::vector<InteractionEnd>> ended_;
   std::vector<PairLoopResult> partial_;
+  std::vector<std::size_t> lowest_;  ///< lowest grain touched by each thread's pairs
 };
 
 }  // namespace wetgran

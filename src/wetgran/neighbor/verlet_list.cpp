@@ -2,6 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
+
+#include <omp.h>
 
 namespace wetgran {
 
@@ -45,26 +48,56 @@ void VerletList::build(const Particles& grains, const LeesEdwardsCell& cell, dou
 }
 
 double VerletList::track(const Particles& grains, const LeesEdwardsCell& cell, double dt,
-                         std::size_t& fastest) {
+                         std::size_t& fastest, int threads) {
   const double gammadot = cell.shear_rate();
   const double centre = 0.5 * cell.L2();
-  double largest2 = 0.0, largest_displacement2 = 0.0;
-  fastest = 0;
-  for (std::size_t a = 0; a < grains.size(); ++a) {
-    Vec3 step = grains.velocity[a];
-    step.x -= gammadot * (grains.position[a].y - centre);
-    step *= dt;
-    displacement_[a] += step;
-    largest_displacement2 = std::max(largest_displacement2, norm2(displacement_[a]));
-    const double s2 = norm2(step);
-    // `!(s2 <= largest2)` also catches NaN velocities.
-    if (!(s2 <= largest2)) {
-      largest2 = s2;
-      fastest = a;
+  const std::size_t n = grains.size();
+  struct Largest {
+    double step2 = 0.0, displacement2 = 0.0;
+    std::size_t fastest = 0;
+    std::size_t first_nan = std::numeric_limits<std::size_t>::max();  ///< a NaN velocity: blow-up
+  };
+  const int T = threads < 1 ? 1 : threads;
+  std::vector<Largest> part(static_cast<std::size_t>(T));
+#pragma omp parallel num_threads(T) if (T > 1)
+  {
+    const int t = T > 1 ? omp_get_thread_num() : 0;
+    const std::size_t a0 = n * t / T, a1 = n * (t + 1) / T;
+    Largest mine;
+    mine.fastest = a0;
+    for (std::size_t a = a0; a < a1; ++a) {
+      Vec3 step = grains.velocity[a];
+      step.x -= gammadot * (grains.position[a].y - centre);
+      step *= dt;
+      displacement_[a] += step;
+      mine.displacement2 = std::max(mine.displacement2, norm2(displacement_[a]));
+      const double s2 = norm2(step);
+      if (s2 > mine.step2) {
+        mine.step2 = s2;
+        mine.fastest = a;
+      } else if (std::isnan(s2) && mine.first_nan > a) {
+        mine.first_nan = a;
+      }
     }
+    part[static_cast<std::size_t>(t)] = mine;
   }
-  largest_displacement2_ = largest_displacement2;
-  return std::sqrt(largest2);
+  // Combined in grain order, as one thread would have found them.
+  Largest all;
+  for (const Largest& p : part) {
+    all.displacement2 = std::max(all.displacement2, p.displacement2);
+    if (p.step2 > all.step2) {
+      all.step2 = p.step2;
+      all.fastest = p.fastest;
+    }
+    all.first_nan = std::min(all.first_nan, p.first_nan);
+  }
+  largest_displacement2_ = all.displacement2;
+  if (all.first_nan != std::numeric_limits<std::size_t>::max()) {
+    fastest = all.first_nan;
+    return std::numeric_limits<double>::quiet_NaN();
+  }
+  fastest = all.fastest;
+  return std::sqrt(all.step2);
 }
 
 bool VerletList::needs_rebuild(const LeesEdwardsCell& cell, double time) const {

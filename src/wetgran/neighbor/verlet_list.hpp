@@ -32,8 +32,9 @@ class VerletList {
   /// Add one step's non-affine displacement (v - gammadot (x_2 - L2/2) e_1) dt of every grain;
   /// returns the largest single-step displacement of any grain (a blow-up diagnostic) and the
   /// grain that made it. Also keeps the largest displacement since the build, for needs_rebuild.
+  /// Any thread count gives the same result.
   double track(const Particles& grains, const LeesEdwardsCell& cell, double dt,
-               std::size_t& fastest);
+               std::size_t& fastest, int threads = 1);
 
   [[nodiscard]] bool needs_rebuild(const LeesEdwardsCell& cell, double time) const;
 

@@ -1,0 +1,54 @@
+#pragma once
+// Loops over the grains on several threads, each thread on one contiguous block of grains:
+// [n t / T, n (t + 1) / T). The integrator, the displacement tracking, the stress sums and the
+// pair loop's force sums all use these blocks, so that each grain's data stays in the cache of
+// one core (on this machine a cache line moved between the two cores costs more than the
+// arithmetic done on it).
+#include <omp.h>
+
+#include <cstddef>
+#include <vector>
+
+namespace wetgran {
+
+/// First grain of block t of T, for n grains.
+constexpr std::size_t block_begin(std::size_t n, std::size_t t, std::size_t T) { return n * t / T; }
+
+/// body(a) for every grain a < n. The serial path is a plain loop, which the compiler vectorises
+/// (an OpenMP region with a false `if` clause would not be).
+template <class Body>
+void for_each_grain(std::size_t n, int threads, Body&& body) {
+  if (threads <= 1) {
+    for (std::size_t a = 0; a < n; ++a) body(a);
+    return;
+  }
+#pragma omp parallel num_threads(threads)
+  {
+    const auto t = static_cast<std::size_t>(omp_get_thread_num()), T = static_cast<std::size_t>(omp_get_num_threads());
+    for (std::size_t a = block_begin(n, t, T); a < block_begin(n, t + 1, T); ++a) body(a);
+  }
+}
+
+/// Sum of term(a) over the grains: block sums added in block order, so the result depends on the
+/// thread count only by round-off and is the same from run to run.
+template <class Term>
+double sum_over_grains(std::size_t n, int threads, Term&& term) {
+  if (threads <= 1) {
+    double sum = 0.0;
+    for (std::size_t a = 0; a < n; ++a) sum += term(a);
+    return sum;
+  }
+  std::vector<double> part(static_cast<std::size_t>(threads), 0.0);
+#pragma omp parallel num_threads(threads)
+  {
+    const auto t = static_cast<std::size_t>(omp_get_thread_num()), T = static_cast<std::size_t>(omp_get_num_threads());
+    double sum = 0.0;
+    for (std::size_t a = block_begin(n, t, T); a < block_begin(n, t + 1, T); ++a) sum += term(a);
+    part[t] = sum;
+  }
+  double sum = 0.0;
+  for (double p : part) sum += p;
+  return sum;
+}
+
+}  // namespace wetgran

@@ -1,0 +1,76 @@
+// VerletList::track: the blow-up diagnostics (largest single-step move, and the grain) and the
+// rebuild criterion must not depend on the thread count, and a NaN velocity must be reported
+// wherever it sits in the grain order.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+
+#include "wetgran/neighbor/verlet_list.hpp"
+
+using namespace wetgran;
+
+namespace {
+
+Particles random_grains(std::size_t n, const LeesEdwardsCell& cell, unsigned seed) {
+  Particles g;
+  g.resize(n);
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> u(0.0, 1.0), v(-1.0, 1.0);
+  for (std::size_t a = 0; a < n; ++a) {
+    g.position[a] = Vec3{u(rng) * cell.L1(), u(rng) * cell.L2(), u(rng) * cell.L3()};
+    g.velocity[a] = Vec3{v(rng), v(rng), v(rng)};
+  }
+  return g;
+}
+
+}  // namespace
+
+TEST(VerletTrack, AnyThreadCountFindsTheSameFastestGrainAndRebuildDecision) {
+  LeesEdwardsCell cell(10.0, 10.0, 10.0);
+  cell.set_shear_rate(0.1);
+  const Particles grains = random_grains(1001, cell, 3);
+  VerletList one(1.0, 0.1), two(1.0, 0.1);
+  PairStore pairs_one, pairs_two;
+  one.build(grains, cell, 0.0, pairs_one);
+  two.build(grains, cell, 0.0, pairs_two);
+  for (int step = 1; step <= 20; ++step) {
+    std::size_t f1 = 0, f2 = 0;
+    const double s1 = one.track(grains, cell, 1e-3, f1, 1);
+    const double s2 = two.track(grains, cell, 1e-3, f2, 2);
+    ASSERT_EQ(s1, s2);
+    ASSERT_EQ(f1, f2);
+    ASSERT_EQ(one.needs_rebuild(cell, step * 1e-3), two.needs_rebuild(cell, step * 1e-3));
+  }
+  // The largest step is that of the fastest grain, by brute force.
+  std::size_t fastest = 0;
+  double largest = 0.0;
+  for (std::size_t a = 0; a < grains.size(); ++a) {
+    Vec3 s = grains.velocity[a];
+    s.x -= 0.1 * (grains.position[a].y - 5.0);
+    if (norm(s * 1e-3) > largest) {
+      largest = norm(s * 1e-3);
+      fastest = a;
+    }
+  }
+  std::size_t f = 0;
+  EXPECT_NEAR(one.track(grains, cell, 1e-3, f, 1), largest, 1e-15);
+  EXPECT_EQ(f, fastest);
+}
+
+TEST(VerletTrack, NaNVelocityIsReportedWithItsGrainOnAnyThreadCount) {
+  LeesEdwardsCell cell(10.0, 10.0, 10.0);
+  for (std::size_t victim : {std::size_t{0}, std::size_t{500}, std::size_t{1000}}) {
+    Particles grains = random_grains(1001, cell, 5);
+    grains.velocity[victim].y = std::nan("");
+    for (int threads : {1, 2}) {
+      VerletList list(1.0, 0.1);
+      PairStore pairs;
+      list.build(grains, cell, 0.0, pairs);
+      std::size_t fastest = 12345;
+      const double largest = list.track(grains, cell, 1e-3, fastest, threads);
+      EXPECT_TRUE(std::isnan(largest)) << "victim " << victim << ", threads " << threads;
+      EXPECT_EQ(fastest, victim) << "threads " << threads;
+    }
+  }
+}
