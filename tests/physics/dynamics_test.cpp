@@ -128,6 +128,29 @@ TEST(Dynamics, ServoHoldsSigma22AtP) {
   EXPECT_GT(sim.cell().L2(), L2_start * 1.02) << "a sheared dense packing dilates";
 }
 
+TEST(Dynamics, ServoHoldsSigma22AtPAtTheLargestInertialNumber) {
+  // At I = 0.562 the start of the shear from the static packing makes a stress spike of ~100 P.
+  // A piston whose inertial time is many strain units long there (a mass not scaled with I) was
+  // thrown to Phi ~ 0.2 and still drifting after 15 strain units; the servo must instead bring the
+  // dry flow back to sigma_22 = P and to a dense state (REFERENCE.md: Phi(0.562) = 0.50) within a
+  // few strain units.
+  SimulationParameters p = small_parameters(400, std::numeric_limits<double>::infinity(), 0.562);
+  Simulation sim(p, small_packing(400).grains, small_packing(400).cell);
+  double sum = 0.0, phi = 0.0;
+  long n = 0;
+  while (sim.strain() < 6.0) {
+    sim.step();
+    if (sim.strain() > 3.0 && sim.steps() % 20 == 0) {
+      sum += measure_stress(sim.grains(), sim.pairs(), sim.cell()).total[1][1];
+      phi += 400 * M_PI / 6.0 / sim.cell().volume();
+      ++n;
+    }
+  }
+  EXPECT_NEAR(sum / n, 1.0, 0.1);
+  EXPECT_GT(phi / n, 0.45);
+  EXPECT_LT(phi / n, 0.56);
+}
+
 TEST(Dynamics, TooLargeTimeStepIsReportedAsBlowUp) {
   SimulationParameters p = small_parameters(200, 1.0, 0.1);
   p.time_step.dt = 0.05;  // a hundred times the contact resolution

@@ -16,8 +16,11 @@ namespace wetgran {
 namespace {
 
 StressServo make_servo(const SimulationParameters& p, const LeesEdwardsCell& cell) {
-  const double mass = p.barostat.mass * p.system.N;
-  // eta_L = damping L1 L3 P / (gammadot L2): see BarostatParameters::damping (P = 1).
+  // M_L = mass N (I_ref / I)^2, eta_L = damping L1 L3 P / (gammadot L2) (BarostatParameters;
+  // P = 1): both the relaxation and the inertia of the servo take fixed numbers of strain units.
+  const double inertia_scale =
+      p.shear.I > 0.0 ? std::pow(BarostatParameters::reference_I / p.shear.I, 2) : 1.0;
+  const double mass = p.barostat.mass * p.system.N * inertia_scale;
   const double damping =
       p.shear.I > 0.0 ? p.barostat.damping * cell.L1() * cell.L3() / (p.shear.I * cell.L2()) : 0.0;
   return StressServo(mass, damping, 1.0);

@@ -189,7 +189,7 @@ const std::vector<Key>& schema() {
     k.push_back(boolean("barostat", "enabled", [](P& p) -> bool& { return p.barostat.enabled; },
                         "servo L2 on sigma_22 = P (false: fixed L2)"));
     k.push_back(real("barostat", "mass", [](P& p) -> double& { return p.barostat.mass; }, 0.0, 1e6, true,
-                     "piston mass M_L per grain, in m (M_L = mass * N)"));
+                     "piston mass per grain at I = 0.1, in m (M_L = mass N (0.1/I)^2: a fixed inertial time in strain units)"));
     k.push_back(real("barostat", "damping", [](P& p) -> double& { return p.barostat.damping; }, 0.0, 1e6, true,
                      "piston damping: eta_L = damping L1 L3 P / (gammadot L2); the cell relaxes at the strain "
                      "rate (gammadot/damping) (sigma_22 - P)/P"));

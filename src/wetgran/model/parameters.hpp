@@ -52,8 +52,12 @@ struct TimeStepParameters {
 
 struct BarostatParameters {
   bool enabled = true;  ///< false: L2 fixed (fixed-volume shear, e.g. to compare with LAMMPS)
-  /// Cell "piston" mass M_L per grain, in m: M_L = mass * N.
+  /// Cell "piston" mass per grain at I = reference_I, in m: M_L = mass N (reference_I / I)^2.
+  /// With eta_L below, the piston's inertial time M_L / eta_L is then a fixed number of strain
+  /// units, 0.53 at the defaults (N = 4000): a heavier piston (in strain units) is thrown far past
+  /// the steady height by the stress spike of the start of the shear (docs/model-notes.md).
   double mass = 1.0;
+  static constexpr double reference_I = 0.1;
   /// Piston damping, dimensionless: eta_L = damping x L1 L3 P / (gammadot L2), so that a stress
   /// error sigma_22 - P drives the overdamped cell at the strain rate
   /// dL2/dt / L2 = (gammadot / damping) (sigma_22 - P) / P: the servo relaxes in a number of strain
