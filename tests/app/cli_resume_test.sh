@@ -49,6 +49,18 @@ same_outputs() {  # same_outputs DIR_A DIR_B WHAT
 same_outputs "$work/straight" "$work/split" "stop-at/resume"
 echo "stop-at/resume: time series and $(wc -w <<< "$observer_files") observer files identical ($(wc -l < "$work/straight/timeseries.csv") lines)"
 
+# A resume compares the config by value: a reworded comment in config.toml (a newer version's key
+# docs) is no reason to refuse it; a changed value is.
+"$wetgran" run "$work/tiny.toml" --out "$work/cfg" --stop-at 0.25 > /dev/null 2>&1
+sed -i 's/#.*$/# reworded/' "$work/cfg/config.toml"
+cp -r "$work/cfg" "$work/cfg2"
+"$wetgran" run --resume "$work/cfg" > /dev/null 2>&1 || fail "a reworded comment in config.toml refused the resume"
+same_outputs "$work/straight" "$work/cfg" "resume after reworded comments"
+sed -i 's/^mu = [0-9.]*/mu = 0.4/' "$work/cfg2/config.toml"
+grep -q "^mu = 0.4" "$work/cfg2/config.toml" || fail "test setup: material.mu not found in config.toml"
+set +e; msg=$("$wetgran" run --resume "$work/cfg2" 2>&1); code=$?; set -e
+{ [ "$code" -eq 1 ] && grep -q "differs" <<< "$msg"; } || fail "a changed value must refuse the resume: exit $code: $msg"
+
 # Two threads: stopped and resumed with the same count, bit for bit; against one thread, round-off.
 "$wetgran" run "$work/tiny.toml" --out "$work/t2" --threads 2 > /dev/null
 "$wetgran" run "$work/tiny.toml" --out "$work/t2split" --threads 2 --stop-at 0.25 > /dev/null 2>&1

@@ -99,7 +99,9 @@ int execute_run(const RunRequest& request) {
     const std::string config_text = resolved_config(p);
     if (request.resume) {
       Checkpoint c = load_checkpoint(out.checkpoint());
-      if (c.config != config_text)
+      // Compared by value: the checkpoint's config is resolved again with this version's key docs,
+      // so that a reworded doc comment does not refuse a resume.
+      if (resolved_config(parse_config(c.config, out.checkpoint().string() + " (its config)")) != config_text)
         throw RunError(out.dir.string() + "/config.toml differs from the config of the checkpoint; refusing to resume");
       if (c.columns != series.columns()) throw RunError("checkpoint time-series columns differ from this version's");
       series = TimeSeries(c.columns, std::move(c.rows));
