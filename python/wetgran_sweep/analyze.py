@@ -32,6 +32,33 @@ REFERENCE_FITS = {
 }
 
 
+def reference_laws(key: str, I: float) -> tuple[float, float]:
+    """mu* and Phi of the reference study's fitted laws (REFERENCE_FITS[key]) at inertial number I."""
+    r = REFERENCE_FITS[key]
+    mu = r["mu0"][0] + r["c"][0] * I ** r["alpha"][0]
+    phi = 1.0 / (1.0 / r["phi0"][0] + r["e"][0] * I ** r["nu"][0])
+    return mu, phi
+
+
+def reference_point_rows(fams) -> list[list[str]]:
+    """Rows (P*, I, mu*, mu*_ref, deviation %, Phi, Phi_ref, deviation %) of the standard families
+    that REFERENCE.md has laws for, localized points marked."""
+    rows = []
+    for f in fams:
+        key = format_value(f.pstar)
+        if not (f.standard and key in REFERENCE_FITS):
+            continue
+        for pt in f.sorted_points():
+            I = pt.params["shear.I"]
+            mu, phi = pt.mean.get("mu", math.nan), pt.mean.get("phi", math.nan)
+            mu_ref, phi_ref = reference_laws(key, I)
+            mark = " (localized)" if pt.localized else ""
+            rows.append([key, format_value(I) + mark, _pm(mu, pt.sigma("mu")), _f(mu_ref),
+                         _f(100.0 * (mu / mu_ref - 1.0), 2) + " %", _pm(phi, pt.sigma("phi"), 5), _f(phi_ref, 5),
+                         _f(100.0 * (phi / phi_ref - 1.0), 2) + " %"])
+    return rows
+
+
 def _f(v, digits=4) -> str:
     if isinstance(v, str):
         return v
@@ -222,6 +249,15 @@ def make_report(manifest, sweep_dir, runs, pts, fams, locus, mc, eff, figs, skip
                  "starting at I = 0.01 constrains mu*_0 and Phi_0 less and the exponents differently):")
         L.append("")
         L.append(_table(["P*", "parameter", "this sweep", "reference", "deviation / sigma"], ref_rows))
+        L.append("")
+    point_rows = reference_point_rows(fams)
+    if point_rows:
+        L.append("Each point against the reference laws at its I (mu*_ref = mu*_0 + c I^alpha, "
+                 "Phi_ref from 1/Phi = 1/Phi_0 + e I^nu, with the parameters of REFERENCE.md; the laws are "
+                 "fits, themselves uncertain by about 1 %):")
+        L.append("")
+        L.append(_table(["P*", "I", "mu*", "mu*_ref", "mu* deviation", "Phi", "Phi_ref", "Phi deviation"],
+                        point_rows))
         L.append("")
     others = [f for f in fams if not f.standard]
     notfit = [f for f in fams if f.standard and not (f.mu_fit.ok or f.phi_fit.ok)]

@@ -9,7 +9,7 @@ import unittest
 
 from helpers import B_WET, DATA, MU0_DRY, TempDir, make_synthetic_sweep, synthetic_law
 
-from wetgran_sweep.analyze import analyze
+from wetgran_sweep.analyze import REFERENCE_FITS, analyze, reference_laws
 
 SWEEP = os.path.join(DATA, "synthetic_sweep.toml")
 FITS_HEADER = ("Pstar,mu0,mu0_error,c,c_error,alpha,alpha_error,phi0,phi0_error,e,e_error,nu,nu_error,"
@@ -112,8 +112,26 @@ class SyntheticSweep(TempDir):
         with open(os.path.join(self.a, "report.md")) as f:
             text = f.read()
         for frag in ("## Constitutive laws per P*", "## Quasistatic yield locus", "Pstar0.1_I0.178 (Delta = 0.85)",
-                     "## Replica spread and blocking errors", "**cohesive**", "Against the reference study"):
+                     "## Replica spread and blocking errors", "**cohesive**", "Against the reference study",
+                     "Each point against the reference laws"):
             self.assertIn(frag, text)
+
+
+class ReferenceLaws(unittest.TestCase):
+    def test_limits_and_monotony(self):
+        # I -> 0 gives the quasistatic limits; mu* grows and Phi falls with I (REFERENCE.md).
+        for key in REFERENCE_FITS:
+            mu, phi = reference_laws(key, 1e-12)
+            self.assertAlmostEqual(mu, REFERENCE_FITS[key]["mu0"][0], places=6)
+            self.assertAlmostEqual(phi, REFERENCE_FITS[key]["phi0"][0], places=6)
+            values = [reference_laws(key, I) for I in (0.01, 0.0316, 0.1, 0.316, 0.562)]
+            self.assertTrue(all(a[0] < b[0] and a[1] > b[1] for a, b in zip(values, values[1:])))
+
+    def test_value_by_the_formula(self):
+        # At I = 1 the power laws reduce to their prefactors.
+        mu, phi = reference_laws("1", 1.0)
+        self.assertAlmostEqual(mu, 0.607 + 0.41, places=12)
+        self.assertAlmostEqual(phi, 1.0 / (1.0 / 0.5559 + 0.512), places=12)
 
 
 class MissingData(TempDir):
