@@ -4,6 +4,8 @@
 // rebuilds and Lees-Edwards wraps.
 #include <gtest/gtest.h>
 
+#include <omp.h>
+
 #include <cmath>
 
 #include "support/reference_pair_forces.hpp"
@@ -112,4 +114,35 @@ TEST(OptimisedPath, TwoThreadsGiveTheSameRunTwice) {
     b.step();
   }
   for (std::size_t g = 0; g < a.grains().size(); ++g) ASSERT_EQ(a.grains().position[g], b.grains().position[g]);
+}
+
+TEST(OptimisedPath, ThreadsNotGrantedByOpenMPLeaveNoPairOut) {
+  // A 2-thread loop inside an active parallel region (nesting off) gets a team of one: it must
+  // still compute every pair and clear every force, like the 1-thread loop.
+  SimulationParameters p = small_parameters(300, 1.0, 0.3);
+  Simulation sim(p, small_packing(300).grains, small_packing(300).cell);
+  for (int s = 0; s < 200; ++s) sim.step();
+  const InteractionModel model = InteractionModel::from(p.material, p.capillary);
+  const PairLoopInput in{model.contact, model.bridge_rule, time_step_of(p), sim.time(), 0.0};
+  Particles one = sim.grains(), starved = sim.grains();
+  PairStore pairs_one = sim.pairs(), pairs_starved = sim.pairs();
+  for (Vec3& f : starved.force) f = Vec3{1e9, 1e9, 1e9};  // stale values must not survive
+  InteractionEvents events;
+  PairLoopResult r1, r2;
+  ThreadedPairLoop loop1(1), loop2(2);
+  std::visit([&](const auto& law) { loop1.run(in, law, sim.cell(), one, pairs_one, events, r1); }, model.capillary);
+  const int levels = omp_get_max_active_levels();
+  omp_set_max_active_levels(1);
+#pragma omp parallel num_threads(2)
+  {
+#pragma omp single
+    std::visit([&](const auto& law) { loop2.run(in, law, sim.cell(), starved, pairs_starved, events, r2); },
+               model.capillary);
+  }
+  omp_set_max_active_levels(levels);
+  for (std::size_t a = 0; a < one.size(); ++a) {
+    ASSERT_EQ(one.force[a], starved.force[a]) << "grain " << a;
+    ASSERT_EQ(one.torque[a], starved.torque[a]) << "grain " << a;
+  }
+  EXPECT_EQ(r1.virial[0][1], r2.virial[0][1]);
 }

@@ -101,7 +101,9 @@ void Simulation::compute_forces() {
 }
 
 void Simulation::check_health(double largest_step, std::size_t fastest) const {
-  const auto cause = [&](const std::string& what, std::size_t grain) {
+  // Reported by id: indices change at every rebuild (spatial renumbering); ids are the snapshots'.
+  const auto cause = [&](const std::string& what, std::size_t index) {
+    const std::size_t grain = grains_.id[index];
     std::ostringstream msg;
     msg << "numerical blow-up at step " << steps_ << " (strain " << strain() << "), grain "
         << grain << ": " << what

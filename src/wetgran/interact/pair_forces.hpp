@@ -44,7 +44,7 @@ struct PairLoopInput {
 /// Pairs beyond the interaction range cost a distance test and nothing else.
 ///
 /// The list is walked in stretches: a scalar pass finds the pairs in range, keeps the books of
-/// contacts and bridges that form or end (in pair order), applies the distant bridges' forces and
+/// contacts and bridges that form or end, applies the distant bridges' forces and
 /// gathers the contacts into a ContactBatch; the contact law then runs on the whole batch
 /// (vectorised, contact_batch.hpp), and a last pass scatters its forces and history.
 template <class Law>

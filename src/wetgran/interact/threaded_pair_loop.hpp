@@ -32,7 +32,8 @@ class ThreadedPairLoop {
     force_.resize(static_cast<std::size_t>(T));
     torque_.resize(static_cast<std::size_t>(T));
     ended_.resize(static_cast<std::size_t>(T));
-    lowest_.assign(static_cast<std::size_t>(T), 0);
+    lowest_.assign(static_cast<std::size_t>(T), n_grains);  // threads not granted touch nothing
+    for (auto& e : ended_) e.clear();
     partial_.assign(static_cast<std::size_t>(T), PairLoopResult{});
     // Each thread clears and finally sums the forces of its own block of grains (the same blocks
     // as the integrator's), so that grain data moves between cores only for pairs that straddle
@@ -40,9 +41,12 @@ class ThreadedPairLoop {
     // pairs on: pairs are sorted by i, and j > i.
 #pragma omp parallel num_threads(T)
     {
+      // The team OpenMP granted (fewer than T under OMP_THREAD_LIMIT or OMP_DYNAMIC): all the work
+      // is split over it.
       const auto t = static_cast<std::size_t>(omp_get_thread_num());
-      const std::size_t begin = n_pairs * t / T, end = n_pairs * (t + 1) / T;
-      const std::size_t g0 = n_grains * t / T, g1 = n_grains * (t + 1) / T;
+      const auto team = static_cast<std::size_t>(omp_get_num_threads());
+      const std::size_t begin = n_pairs * t / team, end = n_pairs * (t + 1) / team;
+      const std::size_t g0 = n_grains * t / team, g1 = n_grains * (t + 1) / team;
       for (std::size_t a = g0; a < g1; ++a) grains.force[a] = grains.torque[a] = Vec3{};
       Vec3* f = grains.force.data();
       Vec3* tq = grains.torque.data();
@@ -54,12 +58,11 @@ class ThreadedPairLoop {
         f = force_[t].data();
         tq = torque_[t].data();
       }
-      ended_[t].clear();
 #pragma omp barrier
       pair_forces_range(in, law, cell, grains, pairs, begin, end, f, tq, events.enabled ? &ended_[t] : nullptr,
                         partial_[t]);
 #pragma omp barrier
-      for (std::size_t u = 1; u < static_cast<std::size_t>(T); ++u)
+      for (std::size_t u = 1; u < team; ++u)
         for (std::size_t a = std::max(g0, lowest_[u]); a < g1; ++a) {
           grains.force[a] += force_[u][a];
           grains.torque[a] += torque_[u][a];

@@ -62,7 +62,8 @@ double VerletList::track(const Particles& grains, const LeesEdwardsCell& cell, d
 #pragma omp parallel num_threads(T) if (T > 1)
   {
     const int t = T > 1 ? omp_get_thread_num() : 0;
-    const std::size_t a0 = n * t / T, a1 = n * (t + 1) / T;
+    const int team = T > 1 ? omp_get_num_threads() : 1;  // the team granted may be smaller than T
+    const std::size_t a0 = n * t / team, a1 = n * (t + 1) / team;
     Largest mine;
     mine.fastest = a0;
     for (std::size_t a = a0; a < a1; ++a) {
