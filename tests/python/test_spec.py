@@ -185,7 +185,10 @@ shared = false
     def test_reproduction_sweep(self):
         s = load_sweep(os.path.join(os.path.dirname(DATA), "..", "..", "sweeps", "reproduction.toml"), schema())
         self.assertEqual(len([r for r in s.runs if "grid" in r.groups]), 30)
-        self.assertEqual(len(s.runs), 30 + 2 + 4 + 2)  # V = 1e-3 and I = 0.01 are grid runs
+        self.assertEqual(len(s.runs), 30 + 2 + 4 + 2 + 1)  # V = 1e-3 and I = 0.01 are grid runs
+        law = [r for r in s.runs if "law" in r.groups]
+        self.assertEqual([(r.params["capillary.law"], r.params["capillary.Pstar"], r.params["shear.I"]) for r in law],
+                         [("soulie", 1.0, 0.1)])
         self.assertTrue(all(r.params["system.N"] == 4000 for r in s.runs))
         self.assertTrue(all(r.params["shear.strain"] - r.params["shear.transient"] >= 10 for r in s.runs))
         vol = [r for r in s.runs if "volume" in r.groups]
