@@ -42,12 +42,7 @@ std::vector<std::uint32_t> renumber_grains(const std::vector<std::uint32_t>& ord
                                            PairStore& pairs) {
   std::vector<std::uint32_t> new_index(order.size());
   for (std::size_t k = 0; k < order.size(); ++k) new_index[order[k]] = static_cast<std::uint32_t>(k);
-  permute(grains.position, order);
-  permute(grains.velocity, order);
-  permute(grains.spin, order);
-  permute(grains.force, order);
-  permute(grains.torque, order);
-  permute(grains.id, order);
+  grains.for_each_array([&](auto& v) { permute(v, order); });
 
   const std::size_t n = pairs.size();
   for (std::size_t k = 0; k < n; ++k) {
@@ -64,16 +59,7 @@ std::vector<std::uint32_t> renumber_grains(const std::vector<std::uint32_t>& ord
   std::sort(by_key.begin(), by_key.end(), [&](std::uint32_t p, std::uint32_t q) {
     return pairs.i[p] != pairs.i[q] ? pairs.i[p] < pairs.i[q] : pairs.j[p] < pairs.j[q];
   });
-  permute(pairs.i, by_key);
-  permute(pairs.j, by_key);
-  permute(pairs.tangential_force, by_key);
-  permute(pairs.previous_deflection, by_key);
-  permute(pairs.flags, by_key);
-  permute(pairs.contact_birth, by_key);
-  permute(pairs.bridge_birth, by_key);
-  permute(pairs.normal_elastic, by_key);
-  permute(pairs.normal_viscous, by_key);
-  permute(pairs.capillary, by_key);
+  pairs.for_each_array([&](auto& v) { permute(v, by_key); });
   return new_index;
 }
 

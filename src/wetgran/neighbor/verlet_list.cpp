@@ -52,13 +52,10 @@ double VerletList::track(const Particles& grains, const LeesEdwardsCell& cell, d
   const double gammadot = cell.shear_rate();
   const double centre = 0.5 * cell.L2();
   const std::size_t n = grains.size();
-  struct Largest {
-    double step2 = 0.0, displacement2 = 0.0;
-    std::size_t fastest = 0;
-    std::size_t first_nan = std::numeric_limits<std::size_t>::max();  ///< a NaN velocity: blow-up
-  };
+
   const int T = threads < 1 ? 1 : threads;
-  std::vector<Largest> part(static_cast<std::size_t>(T));
+  std::vector<Largest>& part = largest_;  // a member: no allocation in the step
+  part.assign(static_cast<std::size_t>(T), Largest{});
 #pragma omp parallel num_threads(T) if (T > 1)
   {
     const int t = T > 1 ? omp_get_thread_num() : 0;

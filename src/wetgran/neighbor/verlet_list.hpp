@@ -5,6 +5,7 @@
 // list radius (gammadot * elapsed time * radius), plus the servo's change of L2 across it.
 #include <algorithm>
 #include <cstddef>
+#include <limits>
 #include <vector>
 
 #include "wetgran/cell/lees_edwards_cell.hpp"
@@ -67,6 +68,13 @@ class VerletList {
   long builds_ = 0;
   long lost_history_ = 0;
   PairIndices scratch_;
+  /// Per-thread results of track(), combined in thread order.
+  struct Largest {
+    double step2 = 0.0, displacement2 = 0.0;
+    std::size_t fastest = 0;
+    std::size_t first_nan = std::numeric_limits<std::size_t>::max();  ///< a NaN velocity: blow-up
+  };
+  std::vector<Largest> largest_;
 };
 
 /// Carry the history of pairs present in both lists from `old_pairs` into `pairs`, whose (i, j)

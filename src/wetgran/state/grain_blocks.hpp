@@ -38,7 +38,11 @@ double sum_over_grains(std::size_t n, int threads, Term&& term) {
     for (std::size_t a = 0; a < n; ++a) sum += term(a);
     return sum;
   }
-  std::vector<double> part(static_cast<std::size_t>(threads), 0.0);
+  // One buffer per calling thread, reused: no allocation in the step. The region's threads must
+  // all see the caller's buffer (a thread_local named inside the region would be their own).
+  static thread_local std::vector<double> buffer;
+  std::vector<double>& part = buffer;
+  part.assign(static_cast<std::size_t>(threads), 0.0);
 #pragma omp parallel num_threads(threads)
   {
     const auto t = static_cast<std::size_t>(omp_get_thread_num()), T = static_cast<std::size_t>(omp_get_num_threads());

@@ -30,17 +30,15 @@ struct PairStore {
 
   [[nodiscard]] std::size_t size() const { return i.size(); }
 
+  /// f(array) for every per-pair array: the one list of them (resize, renumbering).
+  template <class F>
+  void for_each_array(F&& f) {
+    f(i), f(j), f(tangential_force), f(previous_deflection), f(flags), f(contact_birth), f(bridge_birth);
+    f(normal_elastic), f(normal_viscous), f(capillary);
+  }
+
   void resize(std::size_t n) {
-    i.resize(n);
-    j.resize(n);
-    tangential_force.resize(n);
-    previous_deflection.resize(n);
-    flags.resize(n);
-    contact_birth.resize(n);
-    bridge_birth.resize(n);
-    normal_elastic.resize(n);
-    normal_viscous.resize(n);
-    capillary.resize(n);
+    for_each_array([n](auto& v) { v.resize(n); });
   }
 
   [[nodiscard]] bool has_history(std::size_t k) const { return flags[k] != 0; }

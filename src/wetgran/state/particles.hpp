@@ -22,13 +22,14 @@ struct Particles {
 
   [[nodiscard]] std::size_t size() const { return position.size(); }
 
+  /// f(array) for every per-grain array: the one list of them (resize, renumbering).
+  template <class F>
+  void for_each_array(F&& f) {
+    f(position), f(velocity), f(spin), f(force), f(torque), f(id);
+  }
+
   void resize(std::size_t n) {
-    position.resize(n);
-    velocity.resize(n);
-    spin.resize(n);
-    force.resize(n);
-    torque.resize(n);
-    id.resize(n);
+    for_each_array([n](auto& v) { v.resize(n); });
     for (std::size_t k = 0; k < n; ++k) id[k] = static_cast<std::uint32_t>(k);
   }
 };
