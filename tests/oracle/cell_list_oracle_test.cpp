@@ -3,7 +3,7 @@
 // distance over the Lees-Edwards images (j shifted by (ky offset + kx L1, ky L2, kz L3)) --
 // at several image offsets (0, L1/3, close to L1, ...), cell heights, aspect ratios and radii,
 // including cells too small for three bins (the all-pairs fallback), and grains crowded against
-// the faces normal to 2. Lengths in a.
+// the faces normal to 2; and on several threads the same list, pair for pair. Lengths in a.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -122,6 +122,14 @@ void check_case(const Case& c, std::uint64_t seed) {
   EXPECT_TRUE(extra.empty()) << extra.size() << " spurious pairs, first (" << extra[0].first << ", "
                              << extra[0].second << ")";
   EXPECT_GT(o.within.size(), 0u);
+
+  // On several threads (each scans a block of grains) the list is the same, pair for pair.
+  for (int threads : {2, 3}) {
+    PairIndices threaded;
+    find_pairs(r, cell, c.radius, threaded, threads);
+    EXPECT_EQ(threaded.i, found.i) << threads << " threads";
+    EXPECT_EQ(threaded.j, found.j) << threads << " threads";
+  }
 }
 
 TEST(CellListOracle, MatchesBruteForceAtSeveralOffsets) {

@@ -141,7 +141,7 @@ std::vector<std::uint32_t> Simulation::rebuild_neighbors(double time) {
     new_index.resize(grains_.size());
     for (std::size_t a = 0; a < new_index.size(); ++a) new_index[a] = static_cast<std::uint32_t>(a);
   }
-  verlet_.build(grains_, cell_, time, pairs_);
+  verlet_.build(grains_, cell_, time, pairs_, options_.threads);
   return new_index;
 }
 

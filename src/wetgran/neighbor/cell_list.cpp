@@ -4,6 +4,8 @@
 #include <cmath>
 #include <numeric>
 
+#include <omp.h>
+
 namespace wetgran {
 namespace {
 
@@ -26,10 +28,14 @@ void all_pairs(const std::vector<Vec3>& position, const LeesEdwardsCell& cell, d
       }
 }
 
+/// A bin index at most one bin outside [0, count), brought back in: a compare, not a division
+/// (integer divisions were the bulk of the search's time).
+int wrap_once(int b, int count) { return b < 0 ? b + count : (b >= count ? b - count : b); }
+
 }  // namespace
 
 void find_pairs(const std::vector<Vec3>& position, const LeesEdwardsCell& cell, double radius,
-                PairIndices& out) {
+                PairIndices& out, int threads) {
   out.i.clear();
   out.j.clear();
   const int nx = static_cast<int>(std::floor(cell.L1() / radius));
@@ -56,38 +62,65 @@ void find_pairs(const std::vector<Vec3>& position, const LeesEdwardsCell& cell, 
   for (std::uint32_t a = 0; a < n; ++a) sorted[fill[bin[a]]++] = a;
 
   const double r2 = radius * radius;
-  std::vector<std::uint32_t> found;
-  for (std::uint32_t a = 0; a < n; ++a) {
-    const Vec3& r = position[a];
-    const int by = bin_of(r.y, wy, ny), bz = bin_of(r.z, wz, nz);
-    found.clear();
-    for (int dy = -1; dy <= 1; ++dy) {
-      const int row = by + dy;
-      // Rows across the top (bottom) face hold images displaced by +offset (-offset) along x:
-      // grains there are within reach if their own x is near r.x -/+ offset.
-      const int crossing = row >= ny ? 1 : (row < 0 ? -1 : 0);
-      const double x_centre = r.x - crossing * cell.image_offset();
-      const int row_w = (row + ny) % ny;
-      const int bx_lo = static_cast<int>(std::floor((x_centre - radius) / wx));
-      const int bx_hi = static_cast<int>(std::floor((x_centre + radius) / wx));
-      for (int dz = -1; dz <= 1; ++dz) {
-        const int slab = (bz + dz + nz) % nz;
-        for (int bxr = bx_lo; bxr <= bx_hi; ++bxr) {
-          const int bx = ((bxr % nx) + nx) % nx;
-          const int b = (row_w * nz + slab) * nx + bx;
-          for (std::uint32_t s = head[b]; s < head[b + 1]; ++s) {
-            const std::uint32_t c = sorted[s];
-            if (c <= a) continue;
-            if (norm2(cell.minimum_image(r - position[c])) < r2) found.push_back(c);
+  // The pairs (a, c > a) of grains a in [a_begin, a_end), appended to `part` in (a, c) order.
+  const auto scan = [&](std::uint32_t a_begin, std::uint32_t a_end, PairIndices& part) {
+    std::vector<std::uint32_t> found;
+    for (std::uint32_t a = a_begin; a < a_end; ++a) {
+      const Vec3& r = position[a];
+      const int by = bin_of(r.y, wy, ny), bz = bin_of(r.z, wz, nz);
+      found.clear();
+      for (int dy = -1; dy <= 1; ++dy) {
+        const int row = by + dy;
+        // Rows across the top (bottom) face hold images displaced by +offset (-offset) along x:
+        // grains there are within reach if their own x is near r.x -/+ offset.
+        const int crossing = row >= ny ? 1 : (row < 0 ? -1 : 0);
+        const double x_centre = r.x - crossing * cell.image_offset();
+        const int row_w = wrap_once(row, ny);
+        const int bx_lo = static_cast<int>(std::floor((x_centre - radius) / wx));
+        const int bx_hi = static_cast<int>(std::floor((x_centre + radius) / wx));  // bx_lo + 0..2
+        const int bx_first = ((bx_lo % nx) + nx) % nx;
+        for (int dz = -1; dz <= 1; ++dz) {
+          const int row_slab = (row_w * nz + wrap_once(bz + dz, nz)) * nx;
+          for (int k = 0, bx = bx_first; k <= bx_hi - bx_lo; ++k, bx = bx + 1 == nx ? 0 : bx + 1) {
+            const int b = row_slab + bx;
+            for (std::uint32_t s = head[b]; s < head[b + 1]; ++s) {
+              const std::uint32_t c = sorted[s];
+              if (c <= a) continue;
+              int image_y = 0;
+              if (norm2(cell.nearest_image_in_cell(r - position[c], image_y)) < r2) found.push_back(c);
+            }
           }
         }
       }
+      std::sort(found.begin(), found.end());
+      for (std::uint32_t c : found) {
+        part.i.push_back(a);
+        part.j.push_back(c);
+      }
     }
-    std::sort(found.begin(), found.end());
-    for (std::uint32_t c : found) {
-      out.i.push_back(a);
-      out.j.push_back(c);
-    }
+  };
+  if (threads <= 1) {
+    scan(0, n, out);
+    return;
+  }
+  // Each thread scans a contiguous block of grains into its own list; the lists joined in block
+  // order are the one-thread list. The buffers belong to the calling thread and are reused.
+  static thread_local std::vector<PairIndices> buffer;
+  std::vector<PairIndices>& part = buffer;
+  part.resize(static_cast<std::size_t>(threads));
+  std::size_t team = 1;
+#pragma omp parallel num_threads(threads)
+  {
+    const auto t = static_cast<std::size_t>(omp_get_thread_num());
+#pragma omp single
+    team = static_cast<std::size_t>(omp_get_num_threads());
+    part[t].i.clear();
+    part[t].j.clear();
+    scan(static_cast<std::uint32_t>(n * t / team), static_cast<std::uint32_t>(n * (t + 1) / team), part[t]);
+  }
+  for (std::size_t t = 0; t < team; ++t) {
+    out.i.insert(out.i.end(), part[t].i.begin(), part[t].i.end());
+    out.j.insert(out.j.end(), part[t].j.begin(), part[t].j.end());
   }
 }
 

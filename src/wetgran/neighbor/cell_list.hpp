@@ -16,8 +16,9 @@ struct PairIndices {
 
 /// All pairs (i < j) whose nearest-image distance is below radius, sorted by (i, j).
 /// Uses bins of size >= radius; falls back to an all-pairs search when the cell is too small to
-/// hold three bins in some direction. Requires radius < min(L1, L2, L3)/2.
+/// hold three bins in some direction. Requires radius < min(L1, L2, L3)/2. On several threads
+/// the list is the same.
 void find_pairs(const std::vector<Vec3>& position, const LeesEdwardsCell& cell, double radius,
-                PairIndices& out);
+                PairIndices& out, int threads = 1);
 
 }  // namespace wetgran

@@ -14,9 +14,12 @@ int bin_of(double x, double width, int count) {
 
 template <class T>
 void permute(std::vector<T>& v, const std::vector<std::uint32_t>& order) {
-  std::vector<T> out(v.size());
+  // The permuted copy goes into the memory of the previous call's array of this type (swapped
+  // out): fresh arrays at every rebuild would cost a page fault per 4 KiB.
+  static thread_local std::vector<T> out;
+  out.resize(v.size());
   for (std::size_t k = 0; k < order.size(); ++k) out[k] = v[order[k]];
-  v = std::move(out);
+  v.swap(out);
 }
 
 }  // namespace
@@ -32,9 +35,12 @@ std::vector<std::uint32_t> spatial_order(const std::vector<Vec3>& position, cons
     const Vec3& r = position[a];
     bin[a] = static_cast<std::uint32_t>((bin_of(r.y, wy, ny) * nz + bin_of(r.z, wz, nz)) * nx + bin_of(r.x, wx, nx));
   }
+  // A counting sort: stable within a bin, and O(N) (it runs at every list rebuild).
+  std::vector<std::uint32_t> next(static_cast<std::size_t>(nx) * ny * nz + 1, 0);
+  for (std::uint32_t b : bin) ++next[b + 1];
+  std::partial_sum(next.begin(), next.end(), next.begin());
   std::vector<std::uint32_t> order(position.size());
-  std::iota(order.begin(), order.end(), 0u);
-  std::stable_sort(order.begin(), order.end(), [&](std::uint32_t p, std::uint32_t q) { return bin[p] < bin[q]; });
+  for (std::size_t a = 0; a < position.size(); ++a) order[next[bin[a]]++] = static_cast<std::uint32_t>(a);
   return order;
 }
 
@@ -54,11 +60,17 @@ std::vector<std::uint32_t> renumber_grains(const std::vector<std::uint32_t>& ord
     pairs.i[k] = i;
     pairs.j[k] = j;
   }
-  std::vector<std::uint32_t> by_key(n);
-  std::iota(by_key.begin(), by_key.end(), 0u);
-  std::sort(by_key.begin(), by_key.end(), [&](std::uint32_t p, std::uint32_t q) {
-    return pairs.i[p] != pairs.i[q] ? pairs.i[p] < pairs.i[q] : pairs.j[p] < pairs.j[q];
-  });
+  // Sorted by (i, j): a counting sort by i, then each grain's few partners by j. Keys are unique,
+  // so this is the one order any sort gives, in O(pairs) instead of O(pairs log pairs).
+  std::vector<std::uint32_t> first(order.size() + 1, 0);
+  for (std::size_t k = 0; k < n; ++k) ++first[pairs.i[k] + 1];
+  std::partial_sum(first.begin(), first.end(), first.begin());
+  std::vector<std::uint32_t> by_key(n), fill(first.begin(), first.end() - 1);
+  for (std::size_t k = 0; k < n; ++k) by_key[fill[pairs.i[k]]++] = static_cast<std::uint32_t>(k);
+  for (std::size_t a = 0; a < order.size(); ++a) {
+    const auto by_j = [&](std::uint32_t p, std::uint32_t q) { return pairs.j[p] < pairs.j[q]; };
+    std::sort(by_key.begin() + first[a], by_key.begin() + first[a + 1], by_j);
+  }
   pairs.for_each_array([&](auto& v) { permute(v, by_key); });
   return new_index;
 }

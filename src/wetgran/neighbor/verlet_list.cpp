@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <utility>
 
 #include <omp.h>
 
@@ -32,14 +33,16 @@ std::size_t carry_history(const PairStore& old_pairs, PairStore& pairs) {
 }
 
 void VerletList::build(const Particles& grains, const LeesEdwardsCell& cell, double time,
-                       PairStore& pairs) {
-  find_pairs(grains.position, cell, radius(), scratch_);
-  PairStore fresh;
-  fresh.resize(scratch_.i.size());
+                       PairStore& pairs, int threads) {
+  find_pairs(grains.position, cell, radius(), scratch_, threads);
+  // The new list goes into the previous build's arrays: fresh ones would cost a page fault per
+  // 4 KiB at every rebuild.
+  PairStore& fresh = spare_;
+  fresh.clear_to(scratch_.i.size());
   fresh.i = scratch_.i;
   fresh.j = scratch_.j;
   lost_history_ += static_cast<long>(carry_history(pairs, fresh));
-  pairs = std::move(fresh);
+  std::swap(pairs, fresh);
   displacement_.assign(grains.size(), Vec3{});
   largest_displacement2_ = 0.0;
   build_time_ = time;

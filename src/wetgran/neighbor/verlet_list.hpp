@@ -30,8 +30,10 @@ class VerletList {
   /// Pairs with history that fell out of the list at a rebuild (must stay 0; a diagnostic).
   [[nodiscard]] long lost_history() const { return lost_history_; }
 
-  /// Rebuild pairs from the current positions, carrying each surviving pair's history.
-  void build(const Particles& grains, const LeesEdwardsCell& cell, double time, PairStore& pairs);
+  /// Rebuild pairs from the current positions, carrying each surviving pair's history. The
+  /// search runs on `threads` threads; the list is the same for any count.
+  void build(const Particles& grains, const LeesEdwardsCell& cell, double time, PairStore& pairs,
+             int threads = 1);
 
   /// Add one step's non-affine displacement (v - gammadot (x_2 - L2/2) e_1) dt of every grain;
   /// returns the largest single-step displacement of any grain (a blow-up diagnostic) and the
@@ -79,6 +81,7 @@ class VerletList {
   long builds_ = 0;
   long lost_history_ = 0;
   PairIndices scratch_;
+  PairStore spare_;  ///< the arrays of the list before the last build, reused by the next one
   /// Per-thread results of track(), combined in thread order.
   struct Largest {
     double step2 = 0.0, displacement2 = 0.0;
