@@ -210,8 +210,14 @@ def make_report(manifest, sweep_dir, runs, pts, fams, locus, mc, eff, figs, skip
                  "comparing them): " + "; ".join(f"revision {k}: {', '.join(v)}" for k, v in sorted(
                      revisions.items(), key=lambda kv: str(kv[0]))) + ".")
     loc = [p for p in pts if p.localized]
-    L.append(f"**Localization**: points with mean Delta above {format_value(options.get('delta_max', 0.2))} are "
-             "localized, flagged in results.csv and left out of the fits: "
+    left_out = [(r, p) for p in pts for r in p.localized_runs]
+    L.append(f"**Localization**: runs with mean Delta above {format_value(options.get('delta_max', 0.2))} are "
+             "localized and flagged in results.csv. A localized replica is left out of its point, which is then "
+             "its homogeneous replicas: "
+             + (", ".join(f"{r.id} (Delta = {r.mean('Delta'):.3g}; {p.point} keeps {len(p.runs)} of "
+                          f"{len(p.runs) + len(p.localized_runs)} replicas)"
+                          for r, p in left_out) if left_out else "none")
+             + ". Points whose every replica localized are left out of the fits: "
              + (", ".join(f"{p.point} (Delta = {p.mean['Delta']:.3g})" for p in loc) if loc else "none") + ".")
     uneven = [(r.id, c) for r in done if (c := profile_contrast(r.dir)) > PROFILE_CONTRAST_MAX]
     L.append(f"**Homogeneity**: runs whose solid-fraction profile varies by more than "

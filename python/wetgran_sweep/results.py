@@ -152,8 +152,8 @@ def results_table(runs: list[RunResult], manifest: dict, delta_max: float, warn:
         if r.summary is not None:
             S, dS = saturation(r.mean("z"), r.error("z"), r.mean("phi"), r.error("phi"),
                                float(r.params.get("capillary.V", math.nan)), math.isinf(pstar))
-            delta = r.mean("Delta")
-            loc = "" if math.isnan(delta) else ("true" if delta > delta_max else "false")
+            flag = run_localized(r, delta_max)
+            loc = "" if flag is None else str(flag).lower()
         else:
             S, dS, loc = math.nan, math.nan, ""
         row["S"], row["S_error"], row["localized"] = S, dS, loc
@@ -171,7 +171,8 @@ class Point:
     mean: dict[str, float]
     error: dict[str, float]    # blocking: sqrt(sum e_i^2) / n
     spread: dict[str, float]   # replica standard error: std(ddof=1) / sqrt(n); NaN for one replica
-    localized: bool | None
+    localized: bool | None     # True: every replica localized; False: the point is its homogeneous replicas
+    localized_runs: list[RunResult] = field(default_factory=list)  # replicas left out of the point
 
     def sigma(self, name: str) -> float:
         """The error bar used in fits: the blocking error, or the replica spread when larger."""
@@ -179,14 +180,26 @@ class Point:
         return max(e, s) if math.isfinite(s) else e
 
 
+def run_localized(r: RunResult, delta_max: float) -> bool | None:
+    """Mean Delta above the bound; None where the run has no Delta."""
+    delta = r.mean("Delta")
+    return None if math.isnan(delta) else bool(delta > delta_max)
+
+
 def points(runs: list[RunResult], delta_max: float) -> list[Point]:
+    """The runs of each point combined. A localized replica is left out of its point, as the study
+    leaves localized flows out: the point is then the homogeneous replicas, and it is localized
+    only if every replica is (its mean is then that of all of them)."""
     names = observable_names(runs)
     by: dict[str, list[RunResult]] = {}
     for r in runs:
         if r.summary is not None:
             by.setdefault(r.point, []).append(r)
     out = []
-    for pid, rs in by.items():
+    for pid, all_runs in by.items():
+        flags = [run_localized(r, delta_max) for r in all_runs]
+        homogeneous = [r for r, f in zip(all_runs, flags) if not f]
+        rs = homogeneous or all_runs
         mean, error, spread = {}, {}, {}
         for n in names:
             m = np.array([r.mean(n) for r in rs])
@@ -195,12 +208,12 @@ def points(runs: list[RunResult], delta_max: float) -> list[Point]:
             error[n] = float(np.sqrt(np.sum(e**2)) / len(rs))
             spread[n] = float(np.std(m, ddof=1) / math.sqrt(len(rs))) if len(rs) > 1 else math.nan
         params = {k: v for k, v in rs[0].params.items() if k != "system.seed"}
-        delta = mean.get("Delta", math.nan)
-        loc = None if math.isnan(delta) else bool(delta > delta_max)
+        loc = None if all(f is None for f in flags) else not homogeneous
         groups = []
-        for r in rs:
+        for r in all_runs:
             groups += [g for g in r.groups if g not in groups]
-        out.append(Point(pid, groups, params, rs, mean, error, spread, loc))
+        left_out = [r for r, f in zip(all_runs, flags) if f] if homogeneous else []
+        out.append(Point(pid, groups, params, rs, mean, error, spread, loc, left_out))
     return out
 
 
@@ -209,14 +222,15 @@ def points_table(pts: list[Point], manifest: dict) -> tuple[list[str], list[dict
     for p in pts:
         names += [n for n in p.mean if n not in names]
     pcols = [k for k in param_columns(manifest) if k != "system.seed"]
-    cols = ["point", "groups", "replicas", "seeds"] + pcols + ["localized"]
+    cols = ["point", "groups", "replicas", "seeds"] + pcols + ["localized", "localized_replicas_left_out"]
     for n in names:
         cols += [n, n + "_error", n + "_spread"]
     rows = []
     for p in pts:
         row = {"point": p.point, "groups": "+".join(p.groups), "replicas": len(p.runs),
                "seeds": " ".join(str(r.seed) for r in p.runs),
-               "localized": "" if p.localized is None else str(p.localized).lower()}
+               "localized": "" if p.localized is None else str(p.localized).lower(),
+               "localized_replicas_left_out": " ".join(r.id for r in p.localized_runs)}
         for k in pcols:
             row[k] = format_value(p.params.get(k, ""))
         for n in names:

@@ -12,6 +12,7 @@ import unittest
 from helpers import B_WET, DATA, MU0_DRY, TempDir, make_synthetic_sweep, synthetic_law
 
 from wetgran_sweep.analyze import REFERENCE_FITS, analyze, reference_laws
+from wetgran_sweep.results import RunResult, points
 
 SWEEP = os.path.join(DATA, "synthetic_sweep.toml")
 FITS_HEADER = ("Pstar,mu0,mu0_error,c,c_error,alpha,alpha_error,phi0,phi0_error,e,e_error,nu,nu_error,"
@@ -212,6 +213,33 @@ class MissingData(TempDir):
         self.assertEqual(rows[victim]["mu"], "nan")
         with open(os.path.join(out, "analysis", "report.md")) as f:
             self.assertIn(f"Not finished (left out of everything below): {victim}", f.read())
+
+
+class LocalizedReplicas(unittest.TestCase):
+    """A point's localized replicas are left out of it (the study leaves localized flows out of
+    the laws); only a point whose every replica localized is itself localized."""
+
+    @staticmethod
+    def replica(seed, delta, mu):
+        summary = {"Delta": {"mean": delta, "error": 0.01}, "mu": {"mean": mu, "error": 0.01}}
+        return RunResult(f"Pstar0.1_I0.178_s{seed}", "Pstar0.1_I0.178", ["cohesive"], seed,
+                         {"capillary.Pstar": 0.1, "shear.I": 0.178, "system.seed": seed}, "done", summary, "")
+
+    def test_a_localized_replica_is_left_out_of_its_point(self):
+        band, flow_a, flow_b = self.replica(2, 0.82, 0.35), self.replica(3, 0.017, 1.93), self.replica(4, 0.05, 1.87)
+        (pt,) = points([band, flow_a, flow_b], delta_max=0.2)
+        self.assertIs(pt.localized, False)
+        self.assertEqual([r.id for r in pt.runs], [flow_a.id, flow_b.id])
+        self.assertEqual([r.id for r in pt.localized_runs], [band.id])
+        self.assertAlmostEqual(pt.mean["mu"], 1.90)
+        self.assertAlmostEqual(pt.mean["Delta"], 0.0335)
+
+    def test_a_point_whose_every_replica_localized_is_localized(self):
+        (pt,) = points([self.replica(2, 0.82, 0.35), self.replica(5, 0.9, 0.3)], delta_max=0.2)
+        self.assertIs(pt.localized, True)
+        self.assertEqual(len(pt.runs), 2)
+        self.assertEqual(pt.localized_runs, [])
+        self.assertAlmostEqual(pt.mean["Delta"], 0.86)
 
 
 if __name__ == "__main__":
