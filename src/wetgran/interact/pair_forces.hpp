@@ -3,6 +3,7 @@
 // evaluators). The capillary law is a template parameter resolved once per step by std::visit,
 // never per pair.
 #include <algorithm>
+#include <cmath>
 #include <cstddef>
 #include <type_traits>
 #include <vector>
@@ -16,6 +17,15 @@
 #include "wetgran/state/particles.hpp"
 
 namespace wetgran {
+
+/// The largest x with sqrt(x) <= a: `dist2 <= it` is exactly `sqrt(dist2) - a <= 0` (sqrt is
+/// correctly rounded and monotonic), a touch test that needs no root.
+inline double largest_square_with_root_at_most(double a) {
+  double t = a * a;
+  while (std::sqrt(t) > a) t = std::nextafter(t, 0.0);
+  while (std::sqrt(std::nextafter(t, 2.0 * t + 1.0)) <= a) t = std::nextafter(t, 2.0 * t + 1.0);
+  return t;
+}
 
 /// Dry grains (P* = inf): no bridges at all.
 struct NoCapillarity {
@@ -64,6 +74,7 @@ void pair_forces_range(const PairLoopInput& in, const Law& law, const LeesEdward
   const double a = Particles::diameter;
   const double range = a + (wet ? bridge_rule.rupture_distance : 0.0);
   const double range2 = range * range;
+  const double touch2 = largest_square_with_root_at_most(a);
 
   const Vec3* position = grains.position.data();
   const Vec3* velocity = grains.velocity.data();
@@ -132,8 +143,8 @@ void pair_forces_range(const PairLoopInput& in, const Law& law, const LeesEdward
       normal_elastic[k] = normal_viscous[k] = capillary[k] = 0.0;
     }
     // Wet: many pairs in range are not touching (bridges, gaps below D0), and one vectorised loop
-    // of square roots pays. Dry: nearly all are contacts, and the scalar root in the next pass
-    // overlaps with the rest of the work (measured: the separate loop was 2 % slower dry).
+    // of square roots pays. Dry: only contacts need a root, taken in the batch below; the touch
+    // test on the squared distance (touch2) decides exactly as h <= 0 would.
     if constexpr (wet)
       for (std::size_t q = 0; q < n_near; ++q) near_dist[q] = std::sqrt(near_dist2[q]);
     // 2. The pairs in range: books of contacts and bridges, distant bridges and contacts gathered.
@@ -144,10 +155,8 @@ void pair_forces_range(const PairLoopInput& in, const Law& law, const LeesEdward
       const int image_y = near_image[q];
       const Vec3 d{near_x[q], near_y[q], near_z[q]};
       std::uint8_t flags = pflags[k];
-      const double dist = wet ? near_dist[q] : std::sqrt(near_dist2[q]);
-      const double h = dist - a;
       const bool was_touching = flags & PairFlag::touching;
-      const bool touching = h <= 0.0;
+      const bool touching = near_dist2[q] <= touch2;
       if (touching) {
         Vec3 ft = tangential[k];
         double delta_before = previous[k];
@@ -166,7 +175,7 @@ void pair_forces_range(const PairLoopInput& in, const Law& law, const LeesEdward
         batch.dx[nc] = d.x;
         batch.dy[nc] = d.y;
         batch.dz[nc] = d.z;
-        batch.dist[nc] = dist;
+        batch.dist[nc] = wet ? near_dist[q] : near_dist2[q];  // dry: squared, rooted below
         batch.dvx[nc] = dv.x;
         batch.dvy[nc] = dv.y;
         batch.dvz[nc] = dv.z;
@@ -178,10 +187,6 @@ void pair_forces_range(const PairLoopInput& in, const Law& law, const LeesEdward
         batch.ftz[nc] = ft.z;
         batch.previous[nc] = delta_before;
         batch.capillary[nc] = 0.0;
-        if (-h > largest_deflection) {
-          largest_deflection = -h;
-          deepest_pair = k;
-        }
         flags |= PairFlag::touching;
       } else if (was_touching) {
         if (ended)
@@ -193,6 +198,8 @@ void pair_forces_range(const PairLoopInput& in, const Law& law, const LeesEdward
       }
 
       if constexpr (wet) {
+        const double dist = near_dist[q];
+        const double h = dist - a;
         const bool was_bridged = flags & PairFlag::bridged;
         const bool bridged = bridge_rule.bridged_after(was_bridged, h);
         if (bridged) {
@@ -241,6 +248,13 @@ void pair_forces_range(const PairLoopInput& in, const Law& law, const LeesEdward
       }
     }
     batch.size = nc;
+    if constexpr (!wet)
+      for (std::size_t c = 0; c < nc; ++c) batch.dist[c] = std::sqrt(batch.dist[c]);  // vectorised
+    for (std::size_t c = 0; c < nc; ++c)  // in pair order: the first deepest contact, as one by one
+      if (a - batch.dist[c] > largest_deflection) {
+        largest_deflection = a - batch.dist[c];
+        deepest_pair = batch.pair[c];
+      }
     evaluate_contacts(contact, dt, batch, virial);
 
     for (std::size_t c = 0; c < nc; ++c) {

@@ -6,15 +6,10 @@
 
 #include <omp.h>
 
+#include "wetgran/neighbor/bins.hpp"
+
 namespace wetgran {
 namespace {
-
-/// Bin of a coordinate in [0, L): clamped, not wrapped, so that a grain a hair below L (where
-/// x / width rounds up to count) stays in the top bin, next to its images across the face.
-int bin_of(double x, double width, int count) {
-  const int b = static_cast<int>(std::floor(x / width));
-  return b < 0 ? 0 : (b >= count ? count - 1 : b);
-}
 
 void all_pairs(const std::vector<Vec3>& position, const LeesEdwardsCell& cell, double radius,
                PairIndices& out) {

@@ -4,13 +4,10 @@
 #include <cmath>
 #include <numeric>
 
+#include "wetgran/neighbor/bins.hpp"
+
 namespace wetgran {
 namespace {
-
-int bin_of(double x, double width, int count) {
-  const int b = static_cast<int>(std::floor(x / width));
-  return b < 0 ? 0 : (b >= count ? count - 1 : b);
-}
 
 template <class T>
 void permute(std::vector<T>& v, const std::vector<std::uint32_t>& order) {
