@@ -87,10 +87,10 @@ def crosscheck(run: pathlib.Path, args, work: pathlib.Path) -> dict:
         sys.exit(f"{run}: P* = {config['capillary']['Pstar']}; LAMMPS has no capillary law, dry runs only")
     I = float(config["shear"]["I"])
     N = int(config["system"]["N"])
-    phi = summary["phi"]["mean"] if isinstance(summary.get("phi"), dict) else summary["phi"]
-    mu = summary["mu"]
-    mu_mean, mu_error = (mu["mean"], mu["error"]) if isinstance(mu, dict) else (mu, float("nan"))
-    dt = float(summary.get("dt", 5.7e-4))
+    # summary.json (docs/output.md): steady means as {"mean", "error", ...}, and the run's dt.
+    phi = summary["phi"]["mean"]
+    mu_mean, mu_error = summary["mu"]["mean"], summary["mu"]["error"]
+    dt = float(summary["dt"])
     steps_per_strain = 1.0 / (I * dt)
     warmup = int(round(args.warmup * steps_per_strain))
     steps = int(round(args.strain * steps_per_strain))
