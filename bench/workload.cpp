@@ -1,7 +1,7 @@
 // The standard workloads of docs/performance.md (dry, wet, large), timed the way a user runs
 // them: the whole step (neighbour search, forces, integration, servo) plus observers at their
 // default interval, from a steady sheared state. Prints one JSON line.
-//   wetgran_workload --workload dry|wet|large [--steps 20000] [--threads 1] [--cache DIR]
+//   wetgran_workload --workload dry|wet|large [--steps 20000] [--threads 1] [--cache DIR] [--skin 0.1]
 #include <CLI/CLI.hpp>
 #include <fmt/format.h>
 
@@ -23,11 +23,14 @@ int main(int argc, char** argv) {
   int threads = 1;
   double warmup_strain = 3.0;
   std::string cache = "bench-cache";
+  double skin = SimulationParameters{}.neighbor.skin;
   app.add_option("--workload", workload, "dry | wet | large")->check(CLI::IsMember({"dry", "wet", "large"}));
   app.add_option("--steps", steps, "timed steps");
   app.add_option("--threads", threads, "threads");
   app.add_option("--warmup-strain", warmup_strain, "shear strain before timing (from the packing)");
   app.add_option("--cache", cache, "directory of the prepared steady states");
+  app.add_option("--skin", skin, "Verlet skin in a, for the timed steps (the steady state is prepared at the default)")
+      ->check(CLI::Range(0.01, 1.0));
   CLI11_PARSE(app, argc, argv);
 
   SimulationParameters p;
@@ -54,11 +57,13 @@ int main(int argc, char** argv) {
     save_checkpoint(steady, Checkpoint{"", sim.state(), {}, {}, {}, {}});
     state = sim.state();
   }
+  p.neighbor.skin = skin;
   SimulationOptions options;
   options.threads = threads;
   Simulation sim(p, std::move(state), options);
   const double every = p.output.every;
   long samples = static_cast<long>(sim.strain() / every) + 1;
+  const long builds_before = sim.verlet_list().builds();  // the count goes on from the checkpoint
   const auto t0 = std::chrono::steady_clock::now();
   for (long s = 0; s < steps; ++s) {
     sim.step();
@@ -71,9 +76,9 @@ int main(int argc, char** argv) {
   const auto& t = sim.timers();
   fmt::print(
       "{{\"workload\": \"{}\", \"N\": {}, \"threads\": {}, \"steps\": {}, \"seconds\": {:.4f}, "
-      "\"particle_steps_per_second\": {:.4g}, \"pairs\": {}, \"builds\": {}, "
+      "\"particle_steps_per_second\": {:.4g}, \"skin\": {}, \"pairs\": {}, \"builds\": {}, "
       "\"fraction\": {{\"neighbor\": {:.3f}, \"pairs\": {:.3f}, \"integrate\": {:.3f}, \"other\": {:.3f}}}}}\n",
       workload, p.system.N, threads, steps, seconds, static_cast<double>(p.system.N) * steps / seconds,
-      sim.pairs().size(), sim.verlet_list().builds(), t.neighbor / seconds, t.pairs / seconds, t.integrate / seconds,
+      skin, sim.pairs().size(), sim.verlet_list().builds() - builds_before, t.neighbor / seconds, t.pairs / seconds, t.integrate / seconds,
       1.0 - (t.neighbor + t.pairs + t.integrate) / seconds);
 }

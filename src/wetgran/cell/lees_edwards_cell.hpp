@@ -43,28 +43,19 @@ class LeesEdwardsCell {
     return d;
   }
   /// minimum_image for the separation of two grains inside the cell (|d_a| < L_a): the same
-  /// result by compare-and-subtract, without divisions (the pair loop's hot path).
+  /// result by compare-and-subtract, without divisions (the pair loop's hot path). Written with
+  /// selects, not branches, so that the pair loop's distance pass vectorises.
   [[nodiscard]] Vec3 nearest_image_in_cell(Vec3 d, int& image_y) const {
-    image_y = 0;
-    if (d.y > 0.5 * L2_) {
-      d.y -= L2_;
-      d.x -= offset_;
-      image_y = 1;
-    } else if (d.y < -0.5 * L2_) {
-      d.y += L2_;
-      d.x += offset_;
-      image_y = -1;
-    }
-    // After the shift by the offset (in [0, L1)), d.x lies in (-2 L1, 2 L1).
-    if (d.x > 0.5 * L1_) {
-      d.x -= L1_;
-      if (d.x > 0.5 * L1_) d.x -= L1_;
-    } else if (d.x < -0.5 * L1_) {
-      d.x += L1_;
-      if (d.x < -0.5 * L1_) d.x += L1_;
-    }
-    if (d.z > 0.5 * L3_) d.z -= L3_;
-    else if (d.z < -0.5 * L3_) d.z += L3_;
+    const double h1 = 0.5 * L1_, h2 = 0.5 * L2_, h3 = 0.5 * L3_;
+    const bool up = d.y > h2, down = d.y < -h2;
+    image_y = static_cast<int>(up) - static_cast<int>(down);
+    d.y = up ? d.y - L2_ : (down ? d.y + L2_ : d.y);
+    d.x = up ? d.x - offset_ : (down ? d.x + offset_ : d.x);
+    // After the shift by the offset (in [0, L1)), d.x lies in (-2 L1, 2 L1): two wraps at most.
+    // A wrap toward 0 never overshoots past the other half-width (x > h1 gives x - L1 >= -h1).
+    d.x = d.x > h1 ? d.x - L1_ : (d.x < -h1 ? d.x + L1_ : d.x);
+    d.x = d.x > h1 ? d.x - L1_ : (d.x < -h1 ? d.x + L1_ : d.x);
+    d.z = d.z > h3 ? d.z - L3_ : (d.z < -h3 ? d.z + L3_ : d.z);
     return d;
   }
   [[nodiscard]] Vec3 minimum_image(const Vec3& d) const {

@@ -51,7 +51,7 @@ struct PairLoopInput {
 /// The pair loop over pairs [begin, end): forces and torques are added to `force` and `torque`
 /// (arrays indexed by grain), per-pair results and history are written to `pairs`, contact and
 /// bridge ends appended to `ended` (if not null), the virial and diagnostics added to `result`.
-/// Pairs beyond the interaction range cost a distance test and nothing else.
+/// Pairs beyond the interaction range cost a distance and nothing else.
 ///
 /// The list is walked in stretches: a scalar pass finds the pairs in range, keeps the books of
 /// contacts and bridges that form or end, applies the distant bridges' forces and
@@ -95,11 +95,15 @@ void pair_forces_range(const PairLoopInput& in, const Law& law, const LeesEdward
   BatchVirial virial;
   ContactBatch batch;
 
-  // Pairs found in range by the first pass of a stretch: index and nearest-image separation.
   constexpr std::size_t stretch = ContactBatch::capacity;
-  std::uint32_t near_pair[stretch], leaving_pair[stretch];
-  int near_image[stretch];
-  double near_x[stretch], near_y[stretch], near_z[stretch], near_dist2[stretch], near_dist[stretch];
+  static_assert(stretch <= 256, "slots of a stretch are kept in bytes");
+  // Every pair of the stretch: nearest-image separation, its square and the image crossed.
+  int sep_image[stretch];
+  double sep_x[stretch], sep_y[stretch], sep_z[stretch], sep_dist2[stretch];
+  // The pairs in range (their slots in the stretch) and those that just left the range.
+  std::uint8_t near_slot[stretch];
+  std::uint32_t leaving_pair[stretch];
+  double near_dist[stretch];
   // Distant bridges of a stretch: their capillary forces are evaluated in one loop, like the
   // contacts, then added in pair order, before the contacts' forces, as if added one by one.
   std::uint32_t bridge_pair[stretch], bridge_i[stretch], bridge_j[stretch];
@@ -108,22 +112,26 @@ void pair_forces_range(const PairLoopInput& in, const Law& law, const LeesEdward
 
   for (std::size_t k0 = begin; k0 < end; k0 += stretch) {
     const std::size_t k1 = std::min(end, k0 + stretch);
-    // 1. Distances. Most listed pairs are out of range and interleaved at random with the others:
-    //    they are dropped without a branch (the slot is overwritten), so that the test costs no
+    // 1. Distances, in a loop without branches or stores that depend on an earlier pair, which
+    //    the compiler vectorises.
+    const std::size_t m = k1 - k0;
+    for (std::size_t s = 0; s < m; ++s) {
+      int image_y = 0;
+      const Vec3 d = box.nearest_image_in_cell(position[pi[k0 + s]] - position[pj[k0 + s]], image_y);
+      sep_x[s] = d.x;
+      sep_y[s] = d.y;
+      sep_z[s] = d.z;
+      sep_dist2[s] = norm2(d);
+      sep_image[s] = image_y;
+    }
+    //    Most listed pairs are out of range and interleaved at random with the others: they are
+    //    dropped without a branch (the slot is overwritten), so that the test costs no
     //    mispredictions. Pairs that just left the range are listed the same way.
     std::size_t n_near = 0, n_leaving = 0;
-    for (std::size_t k = k0; k < k1; ++k) {
-      const std::uint32_t i = pi[k], j = pj[k];
-      int image_y = 0;
-      const Vec3 d = box.nearest_image_in_cell(position[i] - position[j], image_y);
-      const double dist2 = norm2(d);
-      near_pair[n_near] = static_cast<std::uint32_t>(k);
-      near_image[n_near] = image_y;
-      near_x[n_near] = d.x;
-      near_y[n_near] = d.y;
-      near_z[n_near] = d.z;
-      near_dist2[n_near] = dist2;
-      const bool in_range = dist2 <= range2;
+    for (std::size_t s = 0; s < m; ++s) {
+      const std::size_t k = k0 + s;
+      near_slot[n_near] = static_cast<std::uint8_t>(s);
+      const bool in_range = sep_dist2[s] <= range2;
       n_near += in_range;
       leaving_pair[n_leaving] = static_cast<std::uint32_t>(k);
       n_leaving += !in_range & (pflags[k] != 0);
@@ -146,17 +154,17 @@ void pair_forces_range(const PairLoopInput& in, const Law& law, const LeesEdward
     // of square roots pays. Dry: only contacts need a root, taken in the batch below; the touch
     // test on the squared distance (touch2) decides exactly as h <= 0 would.
     if constexpr (wet)
-      for (std::size_t q = 0; q < n_near; ++q) near_dist[q] = std::sqrt(near_dist2[q]);
+      for (std::size_t q = 0; q < n_near; ++q) near_dist[q] = std::sqrt(sep_dist2[near_slot[q]]);
     // 2. The pairs in range: books of contacts and bridges, distant bridges and contacts gathered.
     std::size_t nc = 0, nb = 0;
     for (std::size_t q = 0; q < n_near; ++q) {
-      const std::size_t k = near_pair[q];
+      const std::size_t s = near_slot[q], k = k0 + s;
       const std::uint32_t i = pi[k], j = pj[k];
-      const int image_y = near_image[q];
-      const Vec3 d{near_x[q], near_y[q], near_z[q]};
+      const int image_y = sep_image[s];
+      const Vec3 d{sep_x[s], sep_y[s], sep_z[s]};
       std::uint8_t flags = pflags[k];
       const bool was_touching = flags & PairFlag::touching;
-      const bool touching = near_dist2[q] <= touch2;
+      const bool touching = sep_dist2[s] <= touch2;
       if (touching) {
         Vec3 ft = tangential[k];
         double delta_before = previous[k];
@@ -175,7 +183,7 @@ void pair_forces_range(const PairLoopInput& in, const Law& law, const LeesEdward
         batch.dx[nc] = d.x;
         batch.dy[nc] = d.y;
         batch.dz[nc] = d.z;
-        batch.dist[nc] = wet ? near_dist[q] : near_dist2[q];  // dry: squared, rooted below
+        batch.dist[nc] = wet ? near_dist[q] : sep_dist2[s];  // dry: squared, rooted below
         batch.dvx[nc] = dv.x;
         batch.dvy[nc] = dv.y;
         batch.dvz[nc] = dv.z;
