@@ -60,7 +60,8 @@ def cmd_run(args, extra: list[str]) -> int:
 
 def cmd_analyze(args) -> int:
     from .analyze import analyze
-    return analyze(args.sweep_dir, out=args.out, delta_max=args.delta_max, figures=not args.no_figures)
+    return analyze(args.sweep_dir, out=args.out, delta_max=args.delta_max, figures=not args.no_figures,
+                   fit_I_max=args.fit_I_max)
 
 
 def parser() -> argparse.ArgumentParser:
@@ -117,6 +118,8 @@ def parser() -> argparse.ArgumentParser:
     an.add_argument("--out", metavar="DIR", help="output directory (default SWEEP_DIR/analysis)")
     an.add_argument("--delta-max", type=float, help="localization bound on mean Delta (default: the sweep "
                                                      "file's [analysis] delta_max, else 0.2)")
+    an.add_argument("--fit-I-max", type=float, metavar="I", help="fit the constitutive laws over the points with "
+                                                                 "I <= this only (default: every point)")
     an.add_argument("--no-figures", action="store_true", help="tables and report only")
 
     job = sub.add_parser("job", help=argparse.SUPPRESS)

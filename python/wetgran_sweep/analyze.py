@@ -84,11 +84,16 @@ def _table(header: list[str], rows: list[list[str]]) -> str:
     return "\n".join(lines)
 
 
-def analyze(sweep_dir: str, out: str | None = None, delta_max: float | None = None, figures: bool = True) -> int:
+def analyze(sweep_dir: str, out: str | None = None, delta_max: float | None = None, figures: bool = True,
+            fit_I_max: float | None = None) -> int:
     manifest = load_manifest(sweep_dir)
     options = dict(manifest.get("analysis", {}))
     if delta_max is not None:
         options["delta_max"] = delta_max
+    if fit_I_max is not None:
+        if not (fit_I_max > 0):
+            raise SweepError(f"--fit-I-max {fit_I_max!r}: must be a positive inertial number")
+        options["fit_I_max"] = fit_I_max
     delta_max = options.get("delta_max", 0.2)
     I_qs = options.get("quasistatic_I", 0.01)
     acceptance = options.get("acceptance", 0.05)
@@ -111,7 +116,7 @@ def analyze(sweep_dir: str, out: str | None = None, delta_max: float | None = No
 
     fams = laws.families(pts, manifest["reference"])
     for f in fams:
-        laws.fit_family(f)
+        laws.fit_family(f, options.get("fit_I_max", math.inf))
     standard = [f for f in fams if f.standard]
     fitted = [f for f in standard if (f.mu_fit and f.mu_fit.ok) or (f.phi_fit and f.phi_fit.ok)]
     write_csv(os.path.join(out, "fits.csv"), laws.FITS_COLUMNS, [laws.fits_row(f) for f in fitted])
@@ -234,6 +239,10 @@ def make_report(manifest, sweep_dir, runs, pts, fams, locus, mc, eff, figs, skip
     L.append("mu* = mu*_0 + c I^alpha and 1/Phi = 1/Phi_0 + e I^nu, weighted least squares on the blocking "
              "error bars (the replica spread where larger), curve_fit with absolute_sigma: the errors are "
              "1-sigma from the covariance, chi^2 tests the error bars (p = P(chi^2_dof >= chi^2)).")
+    if "fit_I_max" in options:
+        L.append(f"**Fitted over I <= {format_value(options['fit_I_max'])} only** (`--fit-I-max`): the points above "
+                 "are left out of the fits, and so of the yield locus and the effective pressure where these use "
+                 "the fitted mu*_0.")
     L.append("")
     rows = []
     for f in fams:

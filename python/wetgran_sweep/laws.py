@@ -65,10 +65,13 @@ def families(points: list[Point], reference: dict) -> list[Family]:
     return fams
 
 
-def fit_family(f: Family):
+def fit_family(f: Family, I_max: float = math.inf):
+    """Fits of one family over its points with I <= I_max that did not localize."""
     f.used, f.excluded = [], []
     for p in f.sorted_points():
-        if p.localized:
+        if p.params["shear.I"] > I_max:
+            f.excluded.append((p, f"I above the fit range (--fit-I-max {format_value(I_max)})"))
+        elif p.localized:
             f.excluded.append((p, f"localized (Delta = {p.mean.get('Delta', math.nan):.3g})"))
         elif not (math.isfinite(p.mean.get("mu", math.nan)) and p.sigma("mu") > 0):
             f.excluded.append((p, "no mu* or error bar"))

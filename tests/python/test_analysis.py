@@ -12,6 +12,7 @@ import unittest
 from helpers import B_WET, DATA, MU0_DRY, TempDir, make_synthetic_sweep, synthetic_law
 
 from wetgran_sweep.analyze import REFERENCE_FITS, analyze, reference_laws
+from wetgran_sweep.errors import SweepError
 from wetgran_sweep.results import RunResult, points
 
 SWEEP = os.path.join(DATA, "synthetic_sweep.toml")
@@ -78,6 +79,24 @@ class SyntheticSweep(TempDir):
         self.assertIn("at least 4", fam["P* = 0.1"]["message_mu"])
         self.assertIn("P* = 1, law = soulie", fam)
         self.assertEqual(fam["P* = 1, law = soulie"]["standard"], "false")
+
+    def test_a_fit_range_leaves_the_points_above_out_and_still_recovers_the_laws(self):
+        out = os.path.join(self.tmp, "analysis-I-le-0.2")
+        self.assertEqual(analyze(self.out, out=out, figures=False, fit_I_max=0.2), 0)
+        fam = {r["family"]: r for r in read(os.path.join(out, "fits_all.csv"))}
+        dry = fam["P* = inf"]
+        self.assertEqual(int(dry["n_mu"]), 7)  # 1e-4 ... 0.1 of the 9 values of I
+        self.assertEqual(dry["excluded"].split(), ["Pstarinf_I0.316", "Pstarinf_I0.562"])
+        law = synthetic_law(math.inf)
+        for name in ("mu0", "alpha", "phi0", "nu"):
+            v, e = float(dry[name]), float(dry[name + "_error"])
+            self.assertLess(abs(v - law[name]), 4.5 * e, f"{name} = {v} +- {e}, true {law[name]}")
+        full = {r["family"]: r for r in read(os.path.join(self.a, "fits_all.csv"))}["P* = inf"]
+        self.assertGreater(float(dry["alpha_error"]), float(full["alpha_error"]))  # fewer points, wider
+        with open(os.path.join(out, "report.md")) as f:
+            self.assertIn("Fitted over I <= 0.2 only", f.read())
+        with self.assertRaises(SweepError):
+            analyze(self.out, out=out, figures=False, fit_I_max=0.0)
 
     def test_yield_locus_is_mohr_coulomb(self):
         # mu0 = MU0_DRY (1 + B/P*): |sigma_12| = mu0 P* = MU0_DRY B + MU0_DRY sigma_22 exactly.
