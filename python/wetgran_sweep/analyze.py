@@ -20,8 +20,8 @@ import time
 from . import laws
 from .errors import SweepError
 from .manifest import load_manifest
-from .results import (PROFILE_CONTRAST_MAX, Warnings, collect, points, points_table, profile_contrast,
-                      results_table, write_csv)
+from .results import (DRIFT_COLUMNS, DRIFT_Z_MAX, PROFILE_CONTRAST_MAX, Warnings, collect, points, points_table,
+                      profile_contrast, results_table, write_csv)
 from .spec import format_value
 
 # REFERENCE.md (shared project notes): fits over 1e-4 <= I <= 0.56 for the standard model.
@@ -173,7 +173,7 @@ def analyze(sweep_dir: str, out: str | None = None, delta_max: float | None = No
                 skipped.append((name, title, f"failed: {type(e).__name__}: {e}"))
                 warn.add(f"figure {name} failed ({type(e).__name__}: {e})")
 
-    report = make_report(manifest, sweep_dir, runs, pts, fams, locus, mc, eff, figs, skipped, warn, options,
+    report = make_report(manifest, sweep_dir, runs, rows, pts, fams, locus, mc, eff, figs, skipped, warn, options,
                          figures)
     with open(os.path.join(out, "report.md"), "w", encoding="utf-8") as fh:
         fh.write(report)
@@ -184,7 +184,7 @@ def analyze(sweep_dir: str, out: str | None = None, delta_max: float | None = No
     return 0
 
 
-def make_report(manifest, sweep_dir, runs, pts, fams, locus, mc, eff, figs, skipped, warn, options,
+def make_report(manifest, sweep_dir, runs, results, pts, fams, locus, mc, eff, figs, skipped, warn, options,
                 figures) -> str:
     L = []
     done = [r for r in runs if r.summary is not None]
@@ -229,6 +229,13 @@ def make_report(manifest, sweep_dir, runs, pts, fams, locus, mc, eff, figs, skip
              f"{PROFILE_CONTRAST_MAX:g} of its mean across 10 bands of x_2 (phi_profile_contrast in results.csv; "
              "a band, or an artifact pinned at one height): "
              + (", ".join(f"{i} ({c:.3g})" for i, c in uneven) if uneven else "none") + ".")
+    moving = [(r["id"], c, r[f"{c}_drift"], r[f"{c}_drift_z"]) for r in results for c in DRIFT_COLUMNS
+              if abs(r[f"{c}_drift_z"]) > DRIFT_Z_MAX]  # NaN compares False
+    L.append(f"**Stationarity**: runs whose phi or mu differs between the first and the last third of the "
+             f"steady window by more than {DRIFT_Z_MAX:g} errors of that difference (each third's error from "
+             "its own batch means; `<name>_drift`, `<name>_drift_z` in results.csv): "
+             + (", ".join(f"{i} ({c} {d:+.3g}, {z:+.1f} errors)" for i, c, d, z in moving) if moving else "none")
+             + ". Their means are of a flow still changing, and their error bars too small.")
     if warn.messages:
         L.append("")
         L.append("**Warnings**: " + "; ".join(warn.messages) + ".")

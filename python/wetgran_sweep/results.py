@@ -120,6 +120,50 @@ def profile_contrast(run_dir: str) -> float:
     return float((bands.max() - bands.min()) / bands.mean())
 
 
+# A run whose steady window drifts by more than this many errors (drift_between_thirds) is listed
+# in report.md as not stationary: its means and their blocking errors describe a moving target.
+DRIFT_Z_MAX = 5.0
+DRIFT_COLUMNS = ("phi", "mu")
+
+
+def drift_between_thirds(x, batches: int = 5) -> tuple[float, float]:
+    """Mean of the last third of a series minus that of the first third, and that difference in
+    units of its error. Each third's error is from `batches` batch means of that third alone, so
+    that a slow trend, which inflates the blocking error of the whole window, does not hide itself.
+    With 5 batches the ratio has heavy tails (about Student's t with 8 degrees of freedom): a
+    stationary series exceeds 5 in about 1 run in 1000. NaN for fewer than 6 batches' rows."""
+    x = np.asarray(x, dtype=float)
+    x = x[np.isfinite(x)]
+    if len(x) < 6 * batches:
+        return math.nan, math.nan
+    first, _, last = np.array_split(x, 3)
+
+    def error(y):
+        means = np.array([b.mean() for b in np.array_split(y, batches)])
+        return means.std(ddof=1) / math.sqrt(batches)
+
+    drift = float(last.mean() - first.mean())
+    e = math.hypot(error(first), error(last))
+    return drift, (drift / e if e > 0 else math.nan)
+
+
+def steady_drift(run_dir: str, strain_discarded: float) -> dict[str, tuple[float, float]]:
+    """drift_between_thirds of each DRIFT_COLUMNS series of timeseries.csv over the steady window
+    (strain >= strain_discarded); NaNs where the file or a column is missing."""
+    out = {c: (math.nan, math.nan) for c in DRIFT_COLUMNS}
+    try:
+        with open(os.path.join(run_dir, "timeseries.csv"), newline="") as f:
+            rows = [r for r in csv.DictReader(f) if float(r["strain"]) >= strain_discarded]
+    except (OSError, KeyError, ValueError):
+        return out
+    for c in DRIFT_COLUMNS:
+        try:
+            out[c] = drift_between_thirds([float(r[c]) for r in rows])
+        except (KeyError, ValueError):
+            pass
+    return out
+
+
 def param_columns(manifest: dict) -> list[str]:
     cols = list(manifest["axis_keys"])
     for k in STANDARD_PARAMS:
@@ -135,7 +179,8 @@ def results_table(runs: list[RunResult], manifest: dict, delta_max: float, warn:
         if done and want not in names:
             warn.add(f"column {want} is in no summary.json: NaN in the tables")
     cols = ["id", "point", "groups", "status"] + param_columns(manifest) + list(META) + \
-        ["S", "S_error", "localized", "phi_profile_contrast"]
+        ["S", "S_error", "localized", "phi_profile_contrast"] + \
+        [f"{c}_drift{z}" for c in DRIFT_COLUMNS for z in ("", "_z")]
     for n in names:
         cols += [n, n + "_error"]
     rows = []
@@ -158,6 +203,10 @@ def results_table(runs: list[RunResult], manifest: dict, delta_max: float, warn:
             S, dS, loc = math.nan, math.nan, ""
         row["S"], row["S_error"], row["localized"] = S, dS, loc
         row["phi_profile_contrast"] = profile_contrast(r.dir) if r.summary is not None else math.nan
+        discarded = s.get("strain_discarded")
+        drifts = steady_drift(r.dir, float(discarded)) if isinstance(discarded, (int, float)) else {}
+        for c in DRIFT_COLUMNS:
+            row[f"{c}_drift"], row[f"{c}_drift_z"] = drifts.get(c, (math.nan, math.nan))
         rows.append(row)
     return cols, rows
 
