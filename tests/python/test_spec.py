@@ -185,10 +185,16 @@ shared = false
     def test_reproduction_sweep(self):
         s = load_sweep(os.path.join(os.path.dirname(DATA), "..", "..", "sweeps", "reproduction.toml"), schema())
         self.assertEqual(len([r for r in s.runs if "grid" in r.groups]), 30)
-        # V = 1e-3 and I = 0.01 are grid runs; the cohesive variant has 3 replicas of 2 points
-        self.assertEqual(len(s.runs), 30 + 6 + 4 + 2 + 1)
-        cohesive = [(r.params["shear.I"], r.seed) for r in s.runs if "cohesive" in r.groups]
+        # 3 replicas of P* = 0.1 at each of two I; 5 volumes and no-hysteresis at I = 0.01 with the
+        # long transient (V = 1e-3 again, in that window); no-hysteresis at I = 0.1; Soulie
+        self.assertEqual(len(s.runs), 30 + 6 + 5 + 2 + 1)
+        cohesive = [(r.params["shear.I"], r.seed) for r in s.runs if r.params["capillary.Pstar"] == 0.1]
         self.assertEqual(sorted(cohesive), [(0.01, 1), (0.01, 2), (0.01, 3), (0.178, 1), (0.178, 2), (0.178, 3)])
+        # The cohesive flows at I = 0.01 discard 12 strain units, every other run 5.
+        for r in s.runs:
+            long = r.params["shear.I"] == 0.01 and r.params["capillary.Pstar"] <= 0.436 and "grid" not in r.groups
+            self.assertEqual((r.params["shear.transient"], r.params["shear.strain"]),
+                             (12.0, 22.0) if long else (5.0, 15.0), r.id)
         law = [r for r in s.runs if "law" in r.groups]
         self.assertEqual([(r.params["capillary.law"], r.params["capillary.Pstar"], r.params["shear.I"]) for r in law],
                          [("soulie", 1.0, 0.1)])
