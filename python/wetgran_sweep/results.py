@@ -131,7 +131,9 @@ def drift_between_thirds(x, batches: int = 5) -> tuple[float, float]:
     units of its error. Each third's error is from `batches` batch means of that third alone, so
     that a slow trend, which inflates the blocking error of the whole window, does not hide itself.
     With 5 batches the ratio has heavy tails (about Student's t with 8 degrees of freedom): a
-    stationary series exceeds 5 in about 1 run in 1000. NaN for fewer than 6 batches' rows."""
+    stationary series exceeds 5 in about 1 run in 1000. A change confined to the first third
+    inflates that third's own error too, and is seen less sharply than a trend across the window.
+    NaN for fewer than 6 rows per batch (30 rows with 5 batches)."""
     x = np.asarray(x, dtype=float)
     x = x[np.isfinite(x)]
     if len(x) < 6 * batches:
