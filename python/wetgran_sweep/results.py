@@ -133,7 +133,7 @@ def drift_between_thirds(x, batches: int = 5) -> tuple[float, float]:
     With 5 batches the ratio has heavy tails (about Student's t with 8 degrees of freedom): a
     stationary series exceeds 5 in about 1 run in 1000. A change confined to the first third
     inflates that third's own error too, and is seen less sharply than a trend across the window.
-    NaN for fewer than 6 rows per batch (30 rows with 5 batches)."""
+    NaN for fewer than 6 x batches rows (two rows per batch of each third)."""
     x = np.asarray(x, dtype=float)
     x = x[np.isfinite(x)]
     if len(x) < 6 * batches:
