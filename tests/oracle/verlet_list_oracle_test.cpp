@@ -237,8 +237,7 @@ void follow_sheared_list(double gammadot, double fluctuation, double L2_amplitud
       grains.position[a].y *= L2_new / L2_old;
       cell.wrap(grains.position[a], grains.velocity[a]);
     }
-    std::size_t fastest = 0;
-    list.track(grains, cell, dt, fastest);
+    list.track(grains, cell, dt);
     if (list.needs_rebuild(cell, t)) {
       list.build(grains, cell, t, pairs);
       continue;

@@ -52,8 +52,7 @@ struct Stepper {
     drift(grains, cell, dt, 1.0);
     for (std::size_t a = 0; a < y.size(); ++a) wraps += std::abs(grains.position[a].y - y[a]) > 0.5 * cell.L2();
     ++steps;
-    std::size_t fastest = 0;
-    verlet.track(grains, cell, dt, fastest);
+    verlet.track(grains, cell, dt);
     if (verlet.needs_rebuild(cell, steps * dt)) verlet.build(grains, cell, steps * dt, pairs);
     PairLoopInput in{model.contact, model.bridge_rule, dt, steps * dt, 0.0};
     PairLoopResult result;
@@ -95,6 +94,27 @@ void compare(double Pstar, int threads) {
   EXPECT_EQ(product.events.ended.size(), reference.events.ended.size());
 }
 
+/// A wet system sheared for 200 steps, for single force evaluations by ThreadedPairLoop.
+struct ShearedSystem {
+  SimulationParameters p = small_parameters(300, 1.0, 0.3);
+  Simulation sim{p, small_packing(300).grains, small_packing(300).cell};
+  InteractionModel model = InteractionModel::from(p.material, p.capillary);
+  PairLoopInput in;
+  ShearedSystem() {
+    for (int s = 0; s < 200; ++s) sim.step();
+    in = PairLoopInput{model.contact, model.bridge_rule, time_step_of(p), sim.time(), 0.0};
+  }
+  /// The forces of loop on a copy of the grains whose forces hold stale values, which must not
+  /// survive.
+  void evaluate(ThreadedPairLoop& loop, Particles& grains, PairStore& pairs, PairLoopResult& result) {
+    grains = sim.grains();
+    pairs = sim.pairs();
+    for (Vec3& f : grains.force) f = Vec3{1e9, 1e9, 1e9};
+    InteractionEvents events;
+    std::visit([&](const auto& law) { loop.run(in, law, sim.cell(), grains, pairs, events, result); }, model.capillary);
+  }
+};
+
 }  // namespace
 
 TEST(OptimisedPath, DryOneThreadMatchesReference) { compare(std::numeric_limits<double>::infinity(), 1); }
@@ -119,25 +139,18 @@ TEST(OptimisedPath, TwoThreadsGiveTheSameRunTwice) {
 TEST(OptimisedPath, ThreadsNotGrantedByOpenMPLeaveNoPairOut) {
   // A 2-thread loop inside an active parallel region (nesting off) gets a team of one: it must
   // still compute every pair and clear every force, like the 1-thread loop.
-  SimulationParameters p = small_parameters(300, 1.0, 0.3);
-  Simulation sim(p, small_packing(300).grains, small_packing(300).cell);
-  for (int s = 0; s < 200; ++s) sim.step();
-  const InteractionModel model = InteractionModel::from(p.material, p.capillary);
-  const PairLoopInput in{model.contact, model.bridge_rule, time_step_of(p), sim.time(), 0.0};
-  Particles one = sim.grains(), starved = sim.grains();
-  PairStore pairs_one = sim.pairs(), pairs_starved = sim.pairs();
-  for (Vec3& f : starved.force) f = Vec3{1e9, 1e9, 1e9};  // stale values must not survive
-  InteractionEvents events;
+  ShearedSystem system;
+  Particles one, starved;
+  PairStore pairs_one, pairs_starved;
   PairLoopResult r1, r2;
   ThreadedPairLoop loop1(1), loop2(2);
-  std::visit([&](const auto& law) { loop1.run(in, law, sim.cell(), one, pairs_one, events, r1); }, model.capillary);
+  system.evaluate(loop1, one, pairs_one, r1);
   const int levels = omp_get_max_active_levels();
   omp_set_max_active_levels(1);
 #pragma omp parallel num_threads(2)
   {
 #pragma omp single
-    std::visit([&](const auto& law) { loop2.run(in, law, sim.cell(), starved, pairs_starved, events, r2); },
-               model.capillary);
+    system.evaluate(loop2, starved, pairs_starved, r2);
   }
   omp_set_max_active_levels(levels);
   for (std::size_t a = 0; a < one.size(); ++a) {
@@ -145,4 +158,36 @@ TEST(OptimisedPath, ThreadsNotGrantedByOpenMPLeaveNoPairOut) {
     ASSERT_EQ(one.torque[a], starved.torque[a]) << "grain " << a;
   }
   EXPECT_EQ(r1.virial[0][1], r2.virial[0][1]);
+}
+
+TEST(OptimisedPath, AnyThreadCountGivesTheOneThreadForcesToRoundOff) {
+  // Each thread's chunk of pairs is cut at a grain boundary and its shares on later blocks'
+  // grains are added by their owners: with 3 and 5 threads, shares cross more than one block.
+  ShearedSystem system;
+  Particles one;
+  PairStore pairs_one;
+  PairLoopResult r1;
+  ThreadedPairLoop loop1(1);
+  system.evaluate(loop1, one, pairs_one, r1);
+  double largest = 0.0;
+  for (const Vec3& f : one.force) largest = std::max(largest, norm(f));
+  for (int threads : {2, 3, 5}) {
+    Particles many;
+    PairStore pairs_many;
+    PairLoopResult r;
+    ThreadedPairLoop loop(threads);
+    system.evaluate(loop, many, pairs_many, r);
+    for (std::size_t a = 0; a < one.size(); ++a) {
+      ASSERT_LT(norm(many.force[a] - one.force[a]), 1e-12 * largest) << "grain " << a << ", threads " << threads;
+      ASSERT_LT(norm(many.torque[a] - one.torque[a]), 1e-12 * largest) << "grain " << a << ", threads " << threads;
+    }
+    for (int i = 0; i < 3; ++i)
+      for (int j = 0; j < 3; ++j)
+        EXPECT_NEAR(r.virial[i][j], r1.virial[i][j], 1e-12 * std::abs(r1.virial[1][1])) << "threads " << threads;
+    EXPECT_EQ(r.largest_deflection, r1.largest_deflection);
+    for (std::size_t k = 0; k < pairs_one.size(); ++k) {
+      ASSERT_EQ(pairs_many.flags[k], pairs_one.flags[k]) << "pair " << k;
+      ASSERT_EQ(pairs_many.tangential_force[k], pairs_one.tangential_force[k]) << "pair " << k;
+    }
+  }
 }

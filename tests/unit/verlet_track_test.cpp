@@ -1,8 +1,9 @@
-// VerletList::track: the blow-up diagnostics (largest single-step move, and the grain) and the
-// rebuild criterion must not depend on the thread count, and a NaN velocity must be reported
-// wherever it sits in the grain order.
+// VerletList::track: the blow-up diagnostic (largest single-step move) and the rebuild criterion
+// must not depend on the thread count, a NaN velocity must be reported wherever it sits in the
+// grain order, and fastest_grain must name the grain (the first NaN one, if any).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <random>
 
@@ -35,11 +36,9 @@ TEST(VerletTrack, AnyThreadCountFindsTheSameFastestGrainAndRebuildDecision) {
   one.build(grains, cell, 0.0, pairs_one);
   two.build(grains, cell, 0.0, pairs_two);
   for (int step = 1; step <= 20; ++step) {
-    std::size_t f1 = 0, f2 = 0;
-    const double s1 = one.track(grains, cell, 1e-3, f1, 1);
-    const double s2 = two.track(grains, cell, 1e-3, f2, 2);
+    const double s1 = one.track(grains, cell, 1e-3, 1);
+    const double s2 = two.track(grains, cell, 1e-3, 2);
     ASSERT_EQ(s1, s2);
-    ASSERT_EQ(f1, f2);
     ASSERT_EQ(one.needs_rebuild(cell, step * 1e-3), two.needs_rebuild(cell, step * 1e-3));
   }
   // The largest step is that of the fastest grain, by brute force.
@@ -53,9 +52,8 @@ TEST(VerletTrack, AnyThreadCountFindsTheSameFastestGrainAndRebuildDecision) {
       fastest = a;
     }
   }
-  std::size_t f = 0;
-  EXPECT_NEAR(one.track(grains, cell, 1e-3, f, 1), largest, 1e-15);
-  EXPECT_EQ(f, fastest);
+  EXPECT_NEAR(one.track(grains, cell, 1e-3, 1), largest, 1e-15);
+  EXPECT_EQ(VerletList::fastest_grain(grains, cell, 1e-3), fastest);
 }
 
 TEST(VerletTrack, NaNVelocityIsReportedWithItsGrainOnAnyThreadCount) {
@@ -67,10 +65,11 @@ TEST(VerletTrack, NaNVelocityIsReportedWithItsGrainOnAnyThreadCount) {
       VerletList list(1.0, 0.1);
       PairStore pairs;
       list.build(grains, cell, 0.0, pairs);
-      std::size_t fastest = 12345;
-      const double largest = list.track(grains, cell, 1e-3, fastest, threads);
+      const double largest = list.track(grains, cell, 1e-3, threads);
       EXPECT_TRUE(std::isnan(largest)) << "victim " << victim << ", threads " << threads;
-      EXPECT_EQ(fastest, victim) << "threads " << threads;
     }
+    EXPECT_EQ(VerletList::fastest_grain(grains, cell, 1e-3), victim);
+    grains.velocity[(victim + 1) % grains.size()].x = std::nan("");  // the first NaN is the one named
+    EXPECT_EQ(VerletList::fastest_grain(grains, cell, 1e-3), std::min(victim, (victim + 1) % grains.size()));
   }
 }

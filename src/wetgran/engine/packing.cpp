@@ -109,8 +109,7 @@ void compress_isotropically(const SimulationParameters& params, Packing& packing
     for (Vec3& r : grains.position) r *= scale;
     cell.set_lengths(cell.L1() * scale, cell.L2() * scale, cell.L3() * scale);
     drift(grains, cell, dt, 1.0);
-    std::size_t fastest = 0;
-    verlet.track(grains, cell, dt, fastest);
+    verlet.track(grains, cell, dt);
     in.time = step * dt;
     if (verlet.needs_rebuild(cell, in.time)) verlet.build(grains, cell, in.time, pairs);
     clear_forces(grains);

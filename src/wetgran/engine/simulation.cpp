@@ -112,7 +112,7 @@ void Simulation::compute_forces() {
   deepest_pair_ = result.deepest_pair;
 }
 
-void Simulation::check_health(double largest_step, std::size_t fastest) const {
+void Simulation::check_health(double largest_step) const {
   // Reported by id: indices change at every rebuild (spatial renumbering); ids are the snapshots'.
   const auto cause = [&](const std::string& what, std::size_t index) {
     const std::size_t grain = grains_.id[index];
@@ -126,23 +126,16 @@ void Simulation::check_health(double largest_step, std::size_t fastest) const {
   if (!(largest_step <= 0.5 * verlet_.skin()))
     cause(std::isfinite(largest_step) ? "moved more than half the Verlet skin in one step"
                                       : "non-finite position or velocity",
-          fastest);
+          VerletList::fastest_grain(grains_, cell_, dt_));
   if (largest_deflection_ > options_.max_deflection)
     cause("overlap " + std::to_string(largest_deflection_) + " a exceeds " +
               std::to_string(options_.max_deflection) + " a",
           pairs_.i[deepest_pair_]);
 }
 
-std::vector<std::uint32_t> Simulation::rebuild_neighbors(double time) {
-  std::vector<std::uint32_t> new_index;
-  if (options_.spatial_sort) {
-    new_index = renumber_grains(spatial_order(grains_.position, cell_, verlet_.radius()), grains_, pairs_);
-  } else {
-    new_index.resize(grains_.size());
-    for (std::size_t a = 0; a < new_index.size(); ++a) new_index[a] = static_cast<std::uint32_t>(a);
-  }
+void Simulation::rebuild_neighbors(double time) {
+  if (options_.spatial_sort) renumber_grains(spatial_order(grains_.position, cell_, verlet_.radius()), grains_, pairs_);
   verlet_.build(grains_, cell_, time, pairs_, options_.threads);
-  return new_index;
 }
 
 void Simulation::step() {
@@ -161,23 +154,22 @@ void Simulation::step() {
   } else {
     cell_.advance(dt_);
   }
-  std::size_t fastest = 0;
   double largest_step = 0.0;
   auto t1 = t0;
   if (options_.threads <= 1) {  // two loops: the drift alone vectorises
     drift(grains_, cell_, dt_, y_scale);
     t1 = clock::now();
-    largest_step = verlet_.track(grains_, cell_, dt_, fastest);
+    largest_step = verlet_.track(grains_, cell_, dt_);
   } else {  // one parallel region instead of two, the same bits (timed as integration)
-    largest_step = verlet_.track(grains_, cell_, dt_, fastest, options_.threads, Drift(grains_, cell_, dt_, y_scale));
+    largest_step = verlet_.track(grains_, cell_, dt_, options_.threads, Drift(grains_, cell_, dt_, y_scale));
     t1 = clock::now();
   }
   ++steps_;
-  if (verlet_.needs_rebuild(cell_, time())) fastest = rebuild_neighbors(time())[fastest];
+  if (verlet_.needs_rebuild(cell_, time())) rebuild_neighbors(time());
   const auto t2 = clock::now();
   compute_forces();
   const auto t3 = clock::now();
-  check_health(largest_step, fastest);
+  check_health(largest_step);
   kick_grains_and_servo(half, area);
   const auto t4 = clock::now();
   const auto seconds = [](auto d) { return std::chrono::duration<double>(d).count(); };

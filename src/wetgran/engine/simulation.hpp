@@ -82,10 +82,9 @@ class Simulation {
   void compute_forces();
   /// Half kick of the grains, then of the servo with the sigma_22 it sees.
   void kick_grains_and_servo(double half, double area);
-  /// Renumbers the grains (options_.spatial_sort) and rebuilds the Verlet list; returns the new
-  /// index of each old grain index.
-  std::vector<std::uint32_t> rebuild_neighbors(double time);
-  void check_health(double largest_step, std::size_t fastest) const;
+  /// Renumbers the grains (options_.spatial_sort) and rebuilds the Verlet list.
+  void rebuild_neighbors(double time);
+  void check_health(double largest_step) const;
 
   SimulationParameters params_;
   SimulationOptions options_;

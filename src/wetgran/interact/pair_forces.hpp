@@ -40,6 +40,19 @@ struct PairLoopResult {
   std::size_t deepest_pair = 0;     ///< index of that contact in the pair store
 };
 
+/// The force and torque on grain j of a pair, kept for the thread that owns j (ThreadedPairLoop).
+struct DeferredForce {
+  std::uint32_t grain;
+  Vec3 force, torque;
+};
+
+/// Grains that another thread owns: from `first` on. Their shares of the forces are not added
+/// but appended to `deferred`, in pair order, for their owner to add after the loop.
+struct ForeignGrains {
+  std::uint32_t first = 0;
+  std::vector<DeferredForce>* deferred = nullptr;
+};
+
 struct PairLoopInput {
   HertzMindlin contact;
   BridgeRule bridge_rule{0.0, true};
@@ -51,17 +64,20 @@ struct PairLoopInput {
 /// The pair loop over pairs [begin, end): forces and torques are added to `force` and `torque`
 /// (arrays indexed by grain), per-pair results and history are written to `pairs`, contact and
 /// bridge ends appended to `ended` (if not null), the virial and diagnostics added to `result`.
-/// Pairs beyond the interaction range cost a distance and nothing else.
+/// Pairs beyond the interaction range cost a distance and nothing else. With `deferring`, the
+/// shares of grains j >= foreign.first are deferred instead of added (ForeignGrains); the
+/// grains i of the range must be below foreign.first. (A template parameter: the 1-thread loop
+/// keeps no test for it.)
 ///
 /// The list is walked in stretches: a scalar pass finds the pairs in range, keeps the books of
 /// contacts and bridges that form or end, applies the distant bridges' forces and
 /// gathers the contacts into a ContactBatch; the contact law then runs on the whole batch
 /// (vectorised, contact_batch.hpp), and a last pass scatters its forces and history.
-template <class Law>
+template <class Law, bool deferring = false>
 void pair_forces_range(const PairLoopInput& in, const Law& law, const LeesEdwardsCell& cell,
                        const Particles& grains, PairStore& pairs, std::size_t begin, std::size_t end,
                        Vec3* force, Vec3* torque, std::vector<InteractionEnd>* ended,
-                       PairLoopResult& result) {
+                       PairLoopResult& result, ForeignGrains foreign = {}) {
   constexpr bool wet = !std::is_same_v<Law, NoCapillarity>;
   // Local copies: stores through the force arrays (double) could otherwise alias the cell's and
   // the laws' double members, and force a reload of every parameter at every pair.
@@ -249,7 +265,10 @@ void pair_forces_range(const PairLoopInput& in, const Law& law, const LeesEdward
         capillary[bridge_pair[b]] = fcap;
         const Vec3 f = fcap * (d * (1.0 / bridge_dist[b]));
         force[bridge_i[b]] += f;
-        force[bridge_j[b]] -= f;
+        if (!deferring || bridge_j[b] < foreign.first)
+          force[bridge_j[b]] -= f;
+        else
+          foreign.deferred->push_back({bridge_j[b], f, Vec3{}});
         virial.v00 += f.x * d.x; virial.v01 += f.x * d.y; virial.v02 += f.x * d.z;
         virial.v10 += f.y * d.x; virial.v11 += f.y * d.y; virial.v12 += f.y * d.z;
         virial.v20 += f.z * d.x; virial.v21 += f.z * d.y; virial.v22 += f.z * d.z;
@@ -275,9 +294,13 @@ void pair_forces_range(const PairLoopInput& in, const Law& law, const LeesEdward
       const Vec3 f{batch.fx[c], batch.fy[c], batch.fz[c]};
       const Vec3 t{batch.tx[c], batch.ty[c], batch.tz[c]};
       force[i] += f;
-      force[j] -= f;
       torque[i] += t;
-      torque[j] += t;
+      if (!deferring || j < foreign.first) {
+        force[j] -= f;
+        torque[j] += t;
+      } else {
+        foreign.deferred->push_back({j, f, t});
+      }
     }
   }
   result.largest_deflection = largest_deflection;

@@ -1,9 +1,12 @@
 #pragma once
-// The pair loop on several threads (OpenMP), conflict-free: the pair list is cut into contiguous
-// chunks, one per thread; thread 0 accumulates into the grains' force and torque arrays, the
-// others into their own buffers, which are then added in thread order. The result depends on the
-// thread count only through the grouping of these sums (round-off), and is identical from run to
-// run for a given count.
+// The pair loop on several threads (OpenMP), conflict-free without buffers: the pair list (sorted
+// by i, with j > i) is cut into contiguous chunks of about equal length, one per thread, at grain
+// boundaries, so that thread t's pairs have their i in a block of grains [first_t, first_t+1)
+// that only t touches. t clears and adds into its own block directly; its pairs' shares on grains
+// j of later blocks are deferred (ForeignGrains) and added by their owner after the loop, in
+// thread and pair order. So no thread waits before the loop, no buffer of forces is cleared or
+// summed, and the result depends on the thread count only through the order of the sums on the
+// grains near block ends (round-off), identical from run to run for a given count.
 #include <omp.h>
 
 #include <algorithm>
@@ -29,44 +32,38 @@ class ThreadedPairLoop {
       compute_pair_forces(in, law, cell, grains, pairs, events, result);
       return;
     }
-    force_.resize(static_cast<std::size_t>(T));
-    torque_.resize(static_cast<std::size_t>(T));
+    deferred_.resize(static_cast<std::size_t>(T));
     ended_.resize(static_cast<std::size_t>(T));
-    lowest_.assign(static_cast<std::size_t>(T), n_grains);  // threads not granted touch nothing
     for (auto& e : ended_) e.clear();
     partial_.assign(static_cast<std::size_t>(T), PairLoopResult{});
-    // Each thread clears and finally sums the forces of its own block of grains (the same blocks
-    // as the integrator's), so that grain data moves between cores only for pairs that straddle
-    // two blocks. Thread u > 0 adds into a buffer that it needs only from the lowest grain of its
-    // pairs on: pairs are sorted by i, and j > i.
 #pragma omp parallel num_threads(T)
     {
       // The team OpenMP granted (fewer than T under OMP_THREAD_LIMIT or OMP_DYNAMIC): all the work
-      // is split over it.
+      // is split over it. Every thread finds every cut itself: no thread waits for another.
       const auto t = static_cast<std::size_t>(omp_get_thread_num());
       const auto team = static_cast<std::size_t>(omp_get_num_threads());
-      const std::size_t begin = n_pairs * t / team, end = n_pairs * (t + 1) / team;
-      const std::size_t g0 = n_grains * t / team, g1 = n_grains * (t + 1) / team;
+      const auto cut = [&](std::size_t u) {  // first pair of chunk u: the first of its grain i
+        std::size_t k = n_pairs * u / team;
+        while (k > 0 && k < n_pairs && pairs.i[k] == pairs.i[k - 1]) ++k;
+        return k;
+      };
+      const auto first = [&](std::size_t u, std::size_t k) -> std::size_t {  // first grain of block u
+        return u == 0 ? 0 : u >= team ? n_grains : k < n_pairs ? pairs.i[k] : n_grains;
+      };
+      const std::size_t begin = cut(t), end = t + 1 < team ? cut(t + 1) : n_pairs;
+      const std::size_t g0 = first(t, begin), g1 = first(t + 1, end);
       for (std::size_t a = g0; a < g1; ++a) grains.force[a] = grains.torque[a] = Vec3{};
-      Vec3* f = grains.force.data();
-      Vec3* tq = grains.torque.data();
-      if (t > 0) {
-        force_[t].resize(n_grains);
-        torque_[t].resize(n_grains);
-        lowest_[t] = begin < end ? pairs.i[begin] : n_grains;
-        for (std::size_t a = lowest_[t]; a < n_grains; ++a) force_[t][a] = torque_[t][a] = Vec3{};
-        f = force_[t].data();
-        tq = torque_[t].data();
-      }
+      deferred_[t].clear();
+      pair_forces_range<Law, true>(in, law, cell, grains, pairs, begin, end, grains.force.data(), grains.torque.data(),
+                        events.enabled ? &ended_[t] : nullptr, partial_[t],
+                        ForeignGrains{static_cast<std::uint32_t>(g1), &deferred_[t]});
 #pragma omp barrier
-      pair_forces_range(in, law, cell, grains, pairs, begin, end, f, tq, events.enabled ? &ended_[t] : nullptr,
-                        partial_[t]);
-#pragma omp barrier
-      for (std::size_t u = 1; u < team; ++u)
-        for (std::size_t a = std::max(g0, lowest_[u]); a < g1; ++a) {
-          grains.force[a] += force_[u][a];
-          grains.torque[a] += torque_[u][a];
-        }
+      for (std::size_t u = 0; u < t; ++u)
+        for (const DeferredForce& d : deferred_[u])
+          if (d.grain >= g0 && d.grain < g1) {
+            grains.force[d.grain] -= d.force;
+            grains.torque[d.grain] += d.torque;
+          }
     }
     result = PairLoopResult{};
     for (std::size_t t = 0; t < static_cast<std::size_t>(T); ++t) {
@@ -82,10 +79,9 @@ class ThreadedPairLoop {
 
  private:
   int threads_;
-  std::vector<std::vector<Vec3>> force_, torque_;
+  std::vector<std::vector<DeferredForce>> deferred_;  ///< per thread, shares on later blocks' grains
   std::vector<std::vector<InteractionEnd>> ended_;
   std::vector<PairLoopResult> partial_;
-  std::vector<std::size_t> lowest_;  ///< lowest grain touched by each thread's pairs
 };
 
 }  // namespace wetgran

@@ -50,24 +50,30 @@ void VerletList::build(const Particles& grains, const LeesEdwardsCell& cell, dou
   ++builds_;
 }
 
-double VerletList::combine_tracking(std::size_t& fastest) {
-  // Combined in grain order, as one thread would have found them.
+double VerletList::combine_tracking() {
+  const auto largest = [](double a, double b) { return std::isnan(a) || std::isnan(b) ? a + b : std::max(a, b); };
   Largest all;
   for (const Largest& p : largest_) {
-    all.displacement2 = std::max(all.displacement2, p.displacement2);
-    if (p.step2 > all.step2) {
-      all.step2 = p.step2;
-      all.fastest = p.fastest;
-    }
-    all.first_nan = std::min(all.first_nan, p.first_nan);
+    all.displacement2 = largest(all.displacement2, p.displacement2);
+    all.step2 = largest(all.step2, p.step2);
   }
   largest_displacement2_ = all.displacement2;
-  if (all.first_nan != std::numeric_limits<std::size_t>::max()) {
-    fastest = all.first_nan;
-    return std::numeric_limits<double>::quiet_NaN();
-  }
-  fastest = all.fastest;
   return std::sqrt(all.step2);
+}
+
+std::size_t VerletList::fastest_grain(const Particles& grains, const LeesEdwardsCell& cell, double dt) {
+  const double gammadot = cell.shear_rate(), centre = 0.5 * cell.L2();
+  std::size_t fastest = 0;
+  double largest2 = 0.0;
+  for (std::size_t a = 0; a < grains.size(); ++a) {
+    const double s2 = norm2(non_affine_step(grains.velocity[a], grains.position[a], gammadot, centre, dt));
+    if (std::isnan(s2)) return a;
+    if (s2 > largest2) {
+      largest2 = s2;
+      fastest = a;
+    }
+  }
+  return fastest;
 }
 
 bool VerletList::needs_rebuild(const LeesEdwardsCell& cell, double time) const {

@@ -6,8 +6,10 @@
 #include <omp.h>
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
 #include <cstddef>
+#include <cstdint>
 #include <limits>
 #include <vector>
 
@@ -36,19 +38,23 @@ class VerletList {
              int threads = 1);
 
   /// Add one step's non-affine displacement (v - gammadot (x_2 - L2/2) e_1) dt of every grain;
-  /// returns the largest single-step displacement of any grain (a blow-up diagnostic) and the
-  /// grain that made it. Also keeps the largest displacement since the build, for needs_rebuild.
-  /// Any thread count gives the same result.
-  double track(const Particles& grains, const LeesEdwardsCell& cell, double dt,
-               std::size_t& fastest, int threads = 1) {
-    return track(grains, cell, dt, fastest, threads, [](std::size_t) {});
+  /// returns the largest single-step displacement of any grain, NaN if any is NaN (a blow-up
+  /// diagnostic: fastest_grain says which grain). Also keeps the largest displacement since the
+  /// build, for needs_rebuild. Any thread count gives the same result.
+  double track(const Particles& grains, const LeesEdwardsCell& cell, double dt, int threads = 1) {
+    return track(grains, cell, dt, threads, [](std::size_t) {});
   }
   /// The same, with before_each(a) done to grain a just before its displacement is taken, in the
   /// same loop: on several threads one parallel region then does both (Simulation::step passes
   /// the drift). `cell` must be the cell after before_each has run on every grain.
   template <class BeforeEach>
-  double track(const Particles& grains, const LeesEdwardsCell& cell, double dt, std::size_t& fastest,
-               int threads, const BeforeEach& before_each);
+  double track(const Particles& grains, const LeesEdwardsCell& cell, double dt, int threads,
+               const BeforeEach& before_each);
+  /// The grain whose step, as track() took it with these grains and cell, is the largest (the
+  /// first such), or the first whose step is NaN. A second pass, for the rare blow-up report:
+  /// track() itself keeps no index, so that its loop vectorises.
+  [[nodiscard]] static std::size_t fastest_grain(const Particles& grains, const LeesEdwardsCell& cell,
+                                                 double dt);
 
   [[nodiscard]] bool needs_rebuild(const LeesEdwardsCell& cell, double time) const;
 
@@ -82,20 +88,26 @@ class VerletList {
   long lost_history_ = 0;
   PairIndices scratch_;
   PairStore spare_;  ///< the arrays of the list before the last build, reused by the next one
-  /// Per-thread results of track(), combined in thread order.
+  /// Per-thread results of track(): maxima are exact, so their order does not matter. NaN if
+  /// any grain's was.
   struct Largest {
     double step2 = 0.0, displacement2 = 0.0;
-    std::size_t fastest = 0;
-    std::size_t first_nan = std::numeric_limits<std::size_t>::max();  ///< a NaN velocity: blow-up
   };
   std::vector<Largest> largest_;
-  /// The per-thread results of track() combined in thread order, as one thread would find them.
-  double combine_tracking(std::size_t& fastest);
+  /// The per-thread results of track() combined: the largest step.
+  double combine_tracking();
 };
 
+/// The non-affine step of a grain over dt, as track() and fastest_grain() take it. (Written per
+/// component: a copy of the whole Vec3 would keep the loop of track() from vectorising.)
+inline Vec3 non_affine_step(const Vec3& velocity, const Vec3& position, double gammadot, double centre,
+                            double dt) {
+  return Vec3{(velocity.x - gammadot * (position.y - centre)) * dt, velocity.y * dt, velocity.z * dt};
+}
+
 template <class BeforeEach>
-double VerletList::track(const Particles& grains, const LeesEdwardsCell& cell, double dt,
-                         std::size_t& fastest, int threads, const BeforeEach& before_each) {
+double VerletList::track(const Particles& grains, const LeesEdwardsCell& cell, double dt, int threads,
+                         const BeforeEach& before_each) {
   const double gammadot = cell.shear_rate();
   const double centre = 0.5 * cell.L2();
   const std::size_t n = grains.size();
@@ -106,26 +118,25 @@ double VerletList::track(const Particles& grains, const LeesEdwardsCell& cell, d
     const int t = T > 1 ? omp_get_thread_num() : 0;
     const int team = T > 1 ? omp_get_num_threads() : 1;  // the team granted may be smaller than T
     const std::size_t a0 = n * t / team, a1 = n * (t + 1) / team;
-    Largest mine;
-    mine.fastest = a0;
+    // The maxima are taken on the bits: for doubles >= 0 (squares) their order as unsigned
+    // integers is that of the values, and any NaN orders above every number. An integer maximum
+    // with no index kept is a loop the compiler vectorises; a running maximum of doubles with
+    // the index of its grain is not.
+    std::uint64_t step2 = 0, displacement2 = 0;
+    const Vec3* velocity = grains.velocity.data();
+    const Vec3* position = grains.position.data();
+    Vec3* displacement = displacement_.data();
     for (std::size_t a = a0; a < a1; ++a) {
       before_each(a);
-      Vec3 step = grains.velocity[a];
-      step.x -= gammadot * (grains.position[a].y - centre);
-      step *= dt;
-      displacement_[a] += step;
-      mine.displacement2 = std::max(mine.displacement2, norm2(displacement_[a]));
-      const double s2 = norm2(step);
-      if (s2 > mine.step2) {
-        mine.step2 = s2;
-        mine.fastest = a;
-      } else if (std::isnan(s2) && mine.first_nan > a) {
-        mine.first_nan = a;
-      }
+      const Vec3 step = non_affine_step(velocity[a], position[a], gammadot, centre, dt);
+      displacement[a] += step;
+      step2 = std::max(step2, std::bit_cast<std::uint64_t>(norm2(step)));
+      displacement2 = std::max(displacement2, std::bit_cast<std::uint64_t>(norm2(displacement[a])));
     }
+    const Largest mine{std::bit_cast<double>(step2), std::bit_cast<double>(displacement2)};
     largest_[static_cast<std::size_t>(t)] = mine;
   }
-  return combine_tracking(fastest);
+  return combine_tracking();
 }
 
 /// Carry the history of pairs present in both lists from `old_pairs` into `pairs`, whose (i, j)

@@ -1,9 +1,9 @@
 #pragma once
 // Loops over the grains on several threads, each thread on one contiguous block of grains:
-// [n t / T, n (t + 1) / T). The integrator, the displacement tracking, the stress sums and the
-// pair loop's force sums all use these blocks, so that each grain's data stays in the cache of
-// one core (on this machine a cache line moved between the two cores costs more than the
-// arithmetic done on it).
+// [n t / T, n (t + 1) / T). The integrator, the displacement tracking and the stress sums all use
+// these blocks (and the pair loop blocks close to them, cut where its pairs split evenly), so that
+// each grain's data stays in the cache of one core (on this machine a cache line moved between
+// the two cores costs more than the arithmetic done on it).
 #include <omp.h>
 
 #include <cstddef>
