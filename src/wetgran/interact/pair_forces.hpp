@@ -118,6 +118,8 @@ void pair_forces_range(const PairLoopInput& in, const Law& law, const LeesEdward
   double sep_x[stretch], sep_y[stretch], sep_z[stretch], sep_dist2[stretch];
   // The pairs in range (their slots in the stretch) and those that just left the range.
   std::uint8_t near_slot[stretch];
+  // Of the pairs in range (their places in near_slot): those touching and those apart.
+  std::uint8_t touching_near[stretch], apart_near[stretch];
   std::uint32_t leaving_pair[stretch];
   double near_dist[stretch];
   // Distant bridges of a stretch: their capillary forces are evaluated in one loop, like the
@@ -171,48 +173,70 @@ void pair_forces_range(const PairLoopInput& in, const Law& law, const LeesEdward
     // test on the squared distance (touch2) decides exactly as h <= 0 would.
     if constexpr (wet)
       for (std::size_t q = 0; q < n_near; ++q) near_dist[q] = std::sqrt(sep_dist2[near_slot[q]]);
-    // 2. The pairs in range: books of contacts and bridges, distant bridges and contacts gathered.
-    std::size_t nc = 0, nb = 0;
+    // 2. The pairs in range, split without a branch into contacts and pairs apart (wet, they
+    //    are about as many and interleaved at random: a branch on the touch test was
+    //    mispredicted often). Only pairs apart can end a contact or a bridge (a touching pair is
+    //    always bridged: MODEL.md 3.2, a bridge forms on touching and breaks only beyond D0 >= 0),
+    //    so the ends are still listed in pair order.
+    std::size_t n_touching = 0, n_apart = 0;
     for (std::size_t q = 0; q < n_near; ++q) {
-      const std::size_t s = near_slot[q], k = k0 + s;
+      const bool touching = sep_dist2[near_slot[q]] <= touch2;
+      touching_near[n_touching] = static_cast<std::uint8_t>(q);
+      apart_near[n_apart] = static_cast<std::uint8_t>(q);
+      n_touching += touching;
+      n_apart += !touching;
+    }
+    //    Contacts: their books, and the batch gathered.
+    const std::size_t nc = n_touching;
+    for (std::size_t c = 0; c < nc; ++c) {
+      const std::size_t q = touching_near[c], s = near_slot[q], k = k0 + s;
       const std::uint32_t i = pi[k], j = pj[k];
       const int image_y = sep_image[s];
       const Vec3 d{sep_x[s], sep_y[s], sep_z[s]};
+      const std::uint8_t flags = pflags[k];
+      Vec3 ft = tangential[k];
+      double delta_before = previous[k];
+      if (!(flags & PairFlag::touching)) {
+        ft = Vec3{};
+        delta_before = 0.0;
+        contact_birth[k] = time;
+      }
+      if constexpr (wet)
+        if (!(flags & PairFlag::bridged)) bridge_birth[k] = time;
+      Vec3 dv = velocity[i] - velocity[j];
+      dv.x -= image_y * image_velocity;
+      dv.y += dilation_rate * d.y;
+      const Vec3 spin_sum = spin[i] + spin[j];
+      batch.pair[c] = static_cast<std::uint32_t>(k);
+      batch.i[c] = i;
+      batch.j[c] = j;
+      batch.dx[c] = d.x;
+      batch.dy[c] = d.y;
+      batch.dz[c] = d.z;
+      batch.dist[c] = wet ? near_dist[q] : sep_dist2[s];  // dry: squared, rooted below
+      batch.dvx[c] = dv.x;
+      batch.dvy[c] = dv.y;
+      batch.dvz[c] = dv.z;
+      batch.wx[c] = spin_sum.x;
+      batch.wy[c] = spin_sum.y;
+      batch.wz[c] = spin_sum.z;
+      batch.ftx[c] = ft.x;
+      batch.fty[c] = ft.y;
+      batch.ftz[c] = ft.z;
+      batch.previous[c] = delta_before;
+      pflags[k] = flags | PairFlag::touching | (wet ? PairFlag::bridged : 0);
+    }
+    if constexpr (wet)  // vectorised, like the distant bridges' forces below
+      for (std::size_t c = 0; c < nc; ++c) batch.capillary[c] = capillary_law.force(batch.dist[c] - a);
+    else
+      for (std::size_t c = 0; c < nc; ++c) batch.capillary[c] = 0.0;
+    //    Pairs apart: contacts that ended, bridges that formed, held or broke, distant bridges.
+    std::size_t nb = 0;
+    for (std::size_t u = 0; u < n_apart; ++u) {
+      const std::size_t q = apart_near[u], s = near_slot[q], k = k0 + s;
+      const std::uint32_t i = pi[k], j = pj[k];
       std::uint8_t flags = pflags[k];
-      const bool was_touching = flags & PairFlag::touching;
-      const bool touching = sep_dist2[s] <= touch2;
-      if (touching) {
-        Vec3 ft = tangential[k];
-        double delta_before = previous[k];
-        if (!was_touching) {
-          ft = Vec3{};
-          delta_before = 0.0;
-          contact_birth[k] = time;
-        }
-        Vec3 dv = velocity[i] - velocity[j];
-        dv.x -= image_y * image_velocity;
-        dv.y += dilation_rate * d.y;
-        const Vec3 spin_sum = spin[i] + spin[j];
-        batch.pair[nc] = static_cast<std::uint32_t>(k);
-        batch.i[nc] = i;
-        batch.j[nc] = j;
-        batch.dx[nc] = d.x;
-        batch.dy[nc] = d.y;
-        batch.dz[nc] = d.z;
-        batch.dist[nc] = wet ? near_dist[q] : sep_dist2[s];  // dry: squared, rooted below
-        batch.dvx[nc] = dv.x;
-        batch.dvy[nc] = dv.y;
-        batch.dvz[nc] = dv.z;
-        batch.wx[nc] = spin_sum.x;
-        batch.wy[nc] = spin_sum.y;
-        batch.wz[nc] = spin_sum.z;
-        batch.ftx[nc] = ft.x;
-        batch.fty[nc] = ft.y;
-        batch.ftz[nc] = ft.z;
-        batch.previous[nc] = delta_before;
-        batch.capillary[nc] = 0.0;
-        flags |= PairFlag::touching;
-      } else if (was_touching) {
+      if (flags & PairFlag::touching) {
         if (ended)
           ended->push_back({InteractionEnd::contact, id[i], id[j], contact_birth[k], time});
         tangential[k] = Vec3{};
@@ -220,7 +244,6 @@ void pair_forces_range(const PairLoopInput& in, const Law& law, const LeesEdward
         normal_elastic[k] = normal_viscous[k] = 0.0;
         flags &= static_cast<std::uint8_t>(~PairFlag::touching);
       }
-
       if constexpr (wet) {
         const double dist = near_dist[q];
         const double h = dist - a;
@@ -235,26 +258,21 @@ void pair_forces_range(const PairLoopInput& in, const Law& law, const LeesEdward
           flags &= static_cast<std::uint8_t>(~PairFlag::bridged);
         }
         capillary[k] = 0.0;
-        if (touching) {
-          const double fcap = bridged ? capillary_law.force(h) : 0.0;
-          capillary[k] = fcap;
-          batch.capillary[nc] = fcap;
-        } else if (bridged) {  // a distant bridge: its force comes after this pass
+        if (bridged) {  // a distant bridge: its force comes after this pass
           bridge_pair[nb] = static_cast<std::uint32_t>(k);
           bridge_i[nb] = i;
           bridge_j[nb] = j;
           bridge_gap[nb] = h;
           bridge_dist[nb] = dist;
-          bridge_x[nb] = d.x;
-          bridge_y[nb] = d.y;
-          bridge_z[nb] = d.z;
+          bridge_x[nb] = sep_x[s];
+          bridge_y[nb] = sep_y[s];
+          bridge_z[nb] = sep_z[s];
           ++nb;
         }
       } else {
         (void)capillary_law;
       }
       pflags[k] = flags;
-      if (touching) ++nc;
     }
 
     if constexpr (wet) {
@@ -291,6 +309,7 @@ void pair_forces_range(const PairLoopInput& in, const Law& law, const LeesEdward
       previous[p] = batch.previous[c];
       normal_elastic[p] = batch.normal_elastic[c];
       normal_viscous[p] = batch.normal_viscous[c];
+      if constexpr (wet) capillary[p] = batch.capillary[c];
       const Vec3 f{batch.fx[c], batch.fy[c], batch.fz[c]};
       const Vec3 t{batch.tx[c], batch.ty[c], batch.tz[c]};
       force[i] += f;
