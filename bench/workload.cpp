@@ -66,8 +66,10 @@ int main(int argc, char** argv) {
   const long builds_before = sim.verlet_list().builds();  // the count goes on from the checkpoint
   const auto t0 = std::chrono::steady_clock::now();
   for (long s = 0; s < steps; ++s) {
-    sim.step();
-    if (sim.strain() >= samples * every) {
+    // As a run does: only the steps that are sampled record the pairs' force parts.
+    const bool sampled = sim.strain_after_step() >= samples * every;
+    sim.step(sampled ? ForceParts::record : ForceParts::skip);
+    if (sampled) {
       (void)observe_row(sim, p.measure);
       ++samples;
     }

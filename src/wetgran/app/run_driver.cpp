@@ -73,6 +73,7 @@ struct Outputs {
 
 void write_snapshot(const Simulation& sim, const Outputs& out, long index, PvdIndex& grains_pvd,
                     PvdIndex& pairs_pvd) {
+  require_current_force_parts(sim, "a snapshot");
   fs::create_directories(out.snapshots());
   const std::string g = fmt::format("grains_{:05}.vtu", index), c = fmt::format("interactions_{:05}.vtu", index);
   write_grains_vtu(out.snapshots() / g, sim.grains(), sim.pairs());
@@ -173,10 +174,11 @@ int execute_run(const RunRequest& request) {
       write_snapshot(*sim, out, progress.snapshots++, grains_pvd, pairs_pvd);
       last_snapshot_step = sim->steps();
     };
-    const auto snapshot_due = [&] {
-      return p.output.snapshot_every > 0 ? due(sim->strain(), progress.snapshots, p.output.snapshot_every)
+    const auto snapshot_due_at = [&](double strain) {
+      return p.output.snapshot_every > 0 ? due(strain, progress.snapshots, p.output.snapshot_every)
                                          : progress.snapshots == 0;
     };
+    const auto snapshot_due = [&] { return snapshot_due_at(sim->strain()); };
 
     stop_requested = 0;
     std::signal(SIGINT, [](int) { request_stop(); });
@@ -196,7 +198,15 @@ int execute_run(const RunRequest& request) {
     };
     const double end = p.shear.strain * (1.0 - 1e-12);
     while (sim->strain() < end) {
-      sim->step();
+      // A signal that arrives during a step is handled after the next one, which records.
+      const bool stopping = stop_requested;
+      // Steps after which something reads the pairs' force parts (samples, snapshots, the end's
+      // observers, checkpoints) record them; the others skip them (ForceParts).
+      const double next = sim->strain_after_step();
+      const bool read_after = stopping || next >= end || next >= request.stop_at ||
+                              due(next, progress.samples, p.output.every) || snapshot_due_at(next) ||
+                              due(next, progress.checkpoints, p.output.checkpoint_every);
+      sim->step(read_after ? ForceParts::record : ForceParts::skip);
       sample();
       if (snapshot_due()) snapshot();
       if (due(sim->strain(), progress.checkpoints, p.output.checkpoint_every)) {
@@ -212,7 +222,7 @@ int execute_run(const RunRequest& request) {
                      sim->strain(), out.dir.c_str());
         return 0;
       }
-      if (stop_requested) {
+      if (stopping) {
         bar.finish();
         progress.shear_wall_seconds = wall_now();
         checkpoint();

@@ -4,6 +4,8 @@
 #include <cmath>
 #include <cstring>
 #include <sstream>
+#include <stdexcept>
+#include <string>
 #include <variant>
 
 #include "wetgran/engine/numerical_blow_up.hpp"
@@ -73,11 +75,19 @@ Simulation::Simulation(const SimulationParameters& params, SimulationState state
   servo_.set_rate(state.servo_rate);
   verlet_.restore(state.tracking);
   std::memcpy(virial_, state.virial, sizeof virial_);
+  force_parts_current_ = state.force_parts_current;
+}
+
+void require_current_force_parts(const Simulation& sim, const char* reader) {
+  if (!sim.force_parts_current())
+    throw std::logic_error(std::string(reader) + " at step " + std::to_string(sim.steps()) +
+                           ", a step that skipped the pair force parts (step with ForceParts::record)");
 }
 
 SimulationState Simulation::state() const {
   SimulationState s{grains_, cell_, pairs_, verlet_.tracking(), servo_.rate(), servo_.damping(), steps_, {}};
   std::memcpy(s.virial, virial_, sizeof virial_);
+  s.force_parts_current = force_parts_current_;
   return s;
 }
 
@@ -100,9 +110,9 @@ void Simulation::kick_grains_and_servo(double half, double area) {
   }
 }
 
-void Simulation::compute_forces() {
+void Simulation::compute_forces(ForceParts parts) {
   PairLoopInput in{model_.contact, model_.bridge_rule, dt_, time(),
-                   options_.servo ? servo_.rate() / cell_.L2() : 0.0};
+                   options_.servo ? servo_.rate() / cell_.L2() : 0.0, parts == ForceParts::record};
   PairLoopResult result;
   std::visit(
       [&](const auto& law) { pair_loop_.run(in, law, cell_, grains_, pairs_, events_, result); },
@@ -110,6 +120,7 @@ void Simulation::compute_forces() {
   std::memcpy(virial_, result.virial, sizeof virial_);
   largest_deflection_ = result.largest_deflection;
   deepest_pair_ = result.deepest_pair;
+  force_parts_current_ = parts == ForceParts::record;
 }
 
 void Simulation::check_health(double largest_step) const {
@@ -138,7 +149,7 @@ void Simulation::rebuild_neighbors(double time) {
   verlet_.build(grains_, cell_, time, pairs_, options_.threads);
 }
 
-void Simulation::step() {
+void Simulation::step(ForceParts parts) {
   using clock = std::chrono::steady_clock;
   const auto t0 = clock::now();
   const double half = 0.5 * dt_;
@@ -167,7 +178,7 @@ void Simulation::step() {
   ++steps_;
   if (verlet_.needs_rebuild(cell_, time())) rebuild_neighbors(time());
   const auto t2 = clock::now();
-  compute_forces();
+  compute_forces(parts);
   const auto t3 = clock::now();
   check_health(largest_step);
   kick_grains_and_servo(half, area);

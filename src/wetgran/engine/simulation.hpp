@@ -26,7 +26,15 @@ struct SimulationState {
   double servo_damping = 0.0;  ///< eta_L, fixed at the start of the shear
   long steps = 0;            ///< steps since shear started
   double virial[3][3] = {};  ///< of the last force evaluation
+  /// The pair store's force parts (F_N^e, F_N^v, F_cap) are those of the last step (ForceParts).
+  bool force_parts_current = true;
 };
+
+/// Whether a step writes each contact's force parts (F_N^e, F_N^v, F_cap) into the pair store.
+/// Only observers and snapshots read them, and only at their sampling steps: a run skips them on
+/// the other steps (a few per cent of the step). Forces, history and trajectories are the same
+/// bits either way.
+enum class ForceParts { record, skip };
 
 struct SimulationOptions {
   bool servo = true;             ///< false: L2 fixed (tests, fixed-volume comparisons)
@@ -55,7 +63,13 @@ class Simulation {
   Simulation(const SimulationParameters& params, SimulationState state,
              SimulationOptions options = {});
 
-  void step();
+  void step(ForceParts parts = ForceParts::record);
+  /// strain() after the next step, bit for bit: for deciding whether that step must record.
+  [[nodiscard]] double strain_after_step() const {
+    return cell_.shear_rate() * (static_cast<double>(steps_ + 1) * dt_);
+  }
+  /// False after a step that skipped the force parts: pairs() then holds older ones.
+  [[nodiscard]] bool force_parts_current() const { return force_parts_current_; }
 
   [[nodiscard]] const Particles& grains() const { return grains_; }
   [[nodiscard]] const PairStore& pairs() const { return pairs_; }
@@ -79,7 +93,7 @@ class Simulation {
   [[nodiscard]] const StepTimers& timers() const { return timers_; }
 
  private:
-  void compute_forces();
+  void compute_forces(ForceParts parts = ForceParts::record);
   /// Half kick of the grains, then of the servo with the sigma_22 it sees.
   void kick_grains_and_servo(double half, double area);
   /// Renumbers the grains (options_.spatial_sort) and rebuilds the Verlet list.
@@ -101,8 +115,13 @@ class Simulation {
   double virial_[3][3] = {};
   double largest_deflection_ = 0.0;
   std::size_t deepest_pair_ = 0;
+  bool force_parts_current_ = true;
   StepTimers timers_;
 };
+
+/// Throws std::logic_error naming `reader` unless the pair store holds the force parts of the
+/// last step (ForceParts): a guard for the code that reads them.
+void require_current_force_parts(const Simulation& sim, const char* reader);
 
 /// The time step of a run: params.time_step.dt if set, else MODEL.md 3.3.
 double time_step_of(const SimulationParameters& params);

@@ -59,6 +59,10 @@ struct PairLoopInput {
   double dt = 0.0;              ///< time step, t0
   double time = 0.0;            ///< time at which forces are evaluated, t0
   double dilation_rate = 0.0;   ///< L2dot / L2, the servo's affine strain rate along 2, 1/t0
+  /// Write the contacts' F_N^e, F_N^v and F_cap into the pair store. Only observers and
+  /// snapshots read them, at their sampling steps; the dynamics never do. Skipping them on the
+  /// other steps saves two or three streams of stores through the pair arrays.
+  bool record_force_parts = true;
 };
 
 /// The pair loop over pairs [begin, end): forces and torques are added to `force` and `torque`
@@ -86,6 +90,7 @@ void pair_forces_range(const PairLoopInput& in, const Law& law, const LeesEdward
   const Law capillary_law = law;
   const BridgeRule bridge_rule = in.bridge_rule;
   const double time = in.time, dt = in.dt, dilation_rate = in.dilation_rate;
+  const bool record_force_parts = in.record_force_parts;
   const double image_velocity = box.image_velocity();
   const double a = Particles::diameter;
   const double range = a + (wet ? bridge_rule.rupture_distance : 0.0);
@@ -307,9 +312,6 @@ void pair_forces_range(const PairLoopInput& in, const Law& law, const LeesEdward
       const std::uint32_t i = batch.i[c], j = batch.j[c];
       tangential[p] = Vec3{batch.ftx[c], batch.fty[c], batch.ftz[c]};
       previous[p] = batch.previous[c];
-      normal_elastic[p] = batch.normal_elastic[c];
-      normal_viscous[p] = batch.normal_viscous[c];
-      if constexpr (wet) capillary[p] = batch.capillary[c];
       const Vec3 f{batch.fx[c], batch.fy[c], batch.fz[c]};
       const Vec3 t{batch.tx[c], batch.ty[c], batch.tz[c]};
       force[i] += f;
@@ -321,6 +323,15 @@ void pair_forces_range(const PairLoopInput& in, const Law& law, const LeesEdward
         foreign.deferred->push_back({j, f, t});
       }
     }
+    // Pairs that are not contacts had theirs set or cleared above, whether recording or not, so
+    // after a recorded step every pair's parts are those of that step.
+    if (record_force_parts)
+      for (std::size_t c = 0; c < nc; ++c) {
+        const std::size_t p = batch.pair[c];
+        normal_elastic[p] = batch.normal_elastic[c];
+        normal_viscous[p] = batch.normal_viscous[c];
+        if constexpr (wet) capillary[p] = batch.capillary[c];
+      }
   }
   result.largest_deflection = largest_deflection;
   result.deepest_pair = deepest_pair;

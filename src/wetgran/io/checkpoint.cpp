@@ -1,5 +1,7 @@
 #include "wetgran/io/checkpoint.hpp"
 
+#include <stdexcept>
+
 #include "wetgran/io/binary_file.hpp"
 
 namespace wetgran {
@@ -48,6 +50,10 @@ Particles get_grains(BinaryReader& r) {
 }  // namespace
 
 void save_checkpoint(const std::filesystem::path& file, const Checkpoint& c) {
+  // A checkpoint does not say which step its force parts are from: it is written only when
+  // they are the last step's, and a resumed Simulation takes them as such.
+  if (!c.state.force_parts_current)
+    throw std::logic_error("checkpoint of a state whose pair force parts are older than its last step");
   BinaryWriter w;
   w.put_string(c.config);
   w.put(c.dynamics_revision);

@@ -57,6 +57,7 @@ std::vector<std::string> ObserverSet::columns() const {
 }
 
 std::vector<double> ObserverSet::sample(const Simulation& sim, long row, std::vector<InteractionEnd>& ended) {
+  require_current_force_parts(sim, "an observers' sample");
   Lap lap;
   const StressParts stress = measure_stress(sim.grains(), sim.pairs(), sim.cell());
   std::vector<double> values = observe_row(sim, settings_.measure, stress);

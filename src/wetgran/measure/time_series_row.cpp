@@ -67,11 +67,13 @@ std::vector<std::string> time_series_columns(const MeasureParameters& measure) {
 }
 
 std::vector<double> observe_row(const Simulation& sim, const MeasureParameters& measure) {
+  require_current_force_parts(sim, "a time-series row");
   return observe_row(sim, measure, measure_stress(sim.grains(), sim.pairs(), sim.cell()));
 }
 
 std::vector<double> observe_row(const Simulation& sim, const MeasureParameters& measure,
                                 const StressParts& s) {
+  require_current_force_parts(sim, "a time-series row");
   const InteractionCounts z = count_interactions(sim.pairs(), sim.grains().size());
   const Tensor& t = s.total;
   std::vector<double> row = {sim.strain(), sim.time(), sim.cell().L2(),

@@ -23,7 +23,8 @@ struct PairStore {
   std::vector<std::uint8_t> flags;          ///< PairFlag bits
   std::vector<double> contact_birth;        ///< time of first touch, t0
   std::vector<double> bridge_birth;         ///< time of bridge formation, t0
-  // Results of the last force evaluation (read by the observers; recomputed every step).
+  // Force parts of the last step that recorded them (engine/simulation.hpp, ForceParts): read by
+  // the observers and snapshots, never by the dynamics.
   std::vector<double> normal_elastic;       ///< F_N^e, a^2 P (0 if not touching)
   std::vector<double> normal_viscous;       ///< F_N^v after the clip, a^2 P
   std::vector<double> capillary;            ///< F_cap <= 0, a^2 P (0 if not bridged)
