@@ -14,7 +14,7 @@ endforeach()
 
 # End-to-end tests of the program itself.
 add_test(NAME app.cli_resume COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/app/cli_resume_test.sh $<TARGET_FILE:wetgran>)
-set_tests_properties(app.cli_resume PROPERTIES LABELS app TIMEOUT 300)
+set_tests_properties(app.cli_resume PROPERTIES LABELS app TIMEOUT 900)  # ~2 min in Release, 5+ under the sanitizers
 add_test(NAME app.keep_sweep COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/app/keep_sweep_test.sh ${PROJECT_SOURCE_DIR}/scripts/keep-sweep)
 set_tests_properties(app.keep_sweep PROPERTIES LABELS app TIMEOUT 60)
 
