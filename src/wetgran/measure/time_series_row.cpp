@@ -67,7 +67,6 @@ std::vector<std::string> time_series_columns(const MeasureParameters& measure) {
 }
 
 std::vector<double> observe_row(const Simulation& sim, const MeasureParameters& measure) {
-  require_current_force_parts(sim, "a time-series row");
   return observe_row(sim, measure, measure_stress(sim.grains(), sim.pairs(), sim.cell()));
 }
 
