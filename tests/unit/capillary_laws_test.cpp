@@ -118,6 +118,21 @@ TEST(Willett, MinusF0AtContactAndClosedFormAtGaps) {
   }
 }
 
+// The pair loop gives every contact force(0) (pair_forces.hpp): each law must be exactly that at
+// every overlap, for every meniscus volume of the study.
+TEST(CapillaryLaws, ExactlyTheContactValueAtEveryOverlap) {
+  for (double V : {1e-6, 2e-4, 1e-3, 5e-3, 1e-2}) {
+    const Maugis m{kF0, V};
+    const Soulie s{kF0, V};
+    const Willett w{kF0, V};
+    for (double h : {-0.0, -1e-300, -1e-12, -1e-6, -1e-3, -0.05, -0.3}) {
+      EXPECT_EQ(m.force(h), m.force(0.0)) << "Maugis, V = " << V << ", h = " << h;
+      EXPECT_EQ(s.force(h), s.force(0.0)) << "Soulie, V = " << V << ", h = " << h;
+      EXPECT_EQ(w.force(h), w.force(0.0)) << "Willett, V = " << V << ", h = " << h;
+    }
+  }
+}
+
 TEST(BridgeRule, HystereticBridgeFormsOnTouchingAndBreaksBeyondD0) {
   const BridgeRule rule{kD0, true};
   // Approach from far to h = D0/2: never touched, no bridge.

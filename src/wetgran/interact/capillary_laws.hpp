@@ -1,7 +1,8 @@
 #pragma once
 // Capillary force laws of a pendular bridge between two grains of diameter a (MODEL.md 3.2).
 // Each returns F_cap <= 0 (attraction along n) as a function of the surface gap h, for a bridged
-// pair; for h <= 0 (touching grains) the force is its value at contact. Units: forces in a^2 P,
+// pair; for h <= 0 (touching grains) the force is exactly its value at contact, force(0), which
+// the pair loop evaluates once for all contacts. Units: forces in a^2 P,
 // lengths in a; F0 = pi Gamma a = a^2 P / P*.
 #include <cmath>
 #include <variant>

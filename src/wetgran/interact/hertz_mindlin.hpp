@@ -22,6 +22,14 @@ struct ContactForces {
   bool sliding;            ///< |F_T| was capped at mu F_N^e
 };
 
+/// The law before Coulomb's cap (HertzMindlin::trial): what step 4 needs.
+struct TrialContact {
+  Vec3 tangential;        ///< elastic F_T before the cap
+  double normal_elastic;  ///< F_N^e
+  double normal_viscous;  ///< F_N^v, clipped
+  double limit;           ///< mu F_N^e
+};
+
 struct HertzMindlin {
   double etilde;      ///< Etilde = E/(1-nu^2), in P; kappa = (Etilde/P)^(2/3)
   double stiffness_ratio;  ///< K_T/K_N = (2-2nu)/(2-nu)
@@ -60,9 +68,19 @@ struct HertzMindlin {
   ///   dt: time step. history is updated in place.
   /// Branch-free (every condition is a select on values computed anyway), so that the batched
   /// pair loop (interact/contact_batch.hpp) vectorises it; each select gives the same bits as the
-  /// branch it replaces.
+  /// branch it replaces. It is the composition of trial (steps 1-3) and coulomb (step 4), which
+  /// the batch runs in two loops.
   ContactForces evaluate(double delta, const Vec3& n, const Vec3& v_rel, double spin_n, double dt,
                          ContactHistory& history) const {
+    const ContactForces cf = coulomb(trial(delta, n, v_rel, spin_n, dt, history));
+    history.tangential_force = cf.tangential;
+    history.previous_deflection = delta;
+    return cf;
+  }
+
+  /// Steps 1-3 of the law and the normal forces: the elastic F_T before Coulomb's cap.
+  [[nodiscard]] TrialContact trial(double delta, const Vec3& n, const Vec3& v_rel, double spin_n, double dt,
+                                   const ContactHistory& history) const {
     Vec3 ft = history.tangential_force;
     // 1. Objectivity: carry F_T with the pair's rigid motion, keeping its norm: project on the
     //    plane normal to the new n, rotate by the angle spin_n dt about n, rescale to the old
@@ -71,34 +89,38 @@ struct HertzMindlin {
     const double ft_norm2 = norm2(ft);
     ft -= dot(ft, n) * n;
     const double angle = spin_n * dt, angle2 = angle * angle;
-    const double c = 1.0 - angle2 * (0.5 - angle2 / 24.0), s = angle * (1.0 - angle2 / 6.0);
+    const double c = 1.0 - angle2 * (0.5 - angle2 * (1.0 / 24.0)), s = angle * (1.0 - angle2 * (1.0 / 6.0));
     ft = c * ft + s * cross(n, ft);
     const double carried2 = norm2(ft);
-    ft *= std::sqrt(ft_norm2 / (carried2 > 0.0 ? carried2 : 1.0));
     // 2. No spurious energy on unloading: K_T scales as delta^(1/2). The factor is
     //    sqrt(delta / delta_previous) when unloading and exactly 1 otherwise (also at first touch,
-    //    where delta_previous = 0, and at delta = delta_previous = 0).
+    //    where delta_previous = 0, and at delta = delta_previous = 0). It joins the rescaling of
+    //    step 1 under one root and one division, the divider being this law's floor. The zeros
+    //    are replaced by adding 1 (delta = 0 where loaded = 0), not by selects, which GCC would
+    //    split into three divisions.
     const double loaded = std::max(history.previous_deflection, delta);
-    const double unloading = std::sqrt(delta / loaded);
-    ft *= loaded > 0.0 ? unloading : 1.0;
+    const double at_zero_load = loaded > 0.0 ? 0.0 : 1.0;
+    const double kept2 = ft_norm2 * (delta + at_zero_load);
+    const double carried_loaded2 = (carried2 + (carried2 > 0.0 ? 0.0 : 1.0)) * (loaded + at_zero_load);
+    ft *= std::sqrt(kept2 / carried_loaded2);
     const double root = std::sqrt(diameter * delta);  // sqrt(a delta)
     // 3. Incremental elastic tangential displacement.
     const double kn = 0.5 * etilde * root;  // K_N
     const double vn = dot(v_rel, n);
     const Vec3 vt = v_rel - vn * n;
     ft -= (stiffness_ratio * kn * dt) * vt;
-    // 4. Coulomb, on the elastic normal force only.
     const double fe = etilde / 3.0 * root * delta;  // F_N^e
-    const double limit = mu * fe;
-    const double ft2 = norm2(ft);
-    const bool sliding = ft2 > limit * limit;
-    const double cap = limit / std::sqrt(std::max(ft2, limit * limit));  // = limit/|F_T| if sliding
-    ft *= sliding ? cap : 1.0;
     const double cn = 2.0 * zeta * std::sqrt(reduced_mass * kn);
     const double fv = std::max(-cn * vn, -fe);  // the repulsive sum stays >= 0
-    history.tangential_force = ft;
-    history.previous_deflection = delta;
-    return ContactForces{fe, fv, ft, sliding};
+    return TrialContact{ft, fe, fv, mu * fe};
+  }
+
+  /// 4. Coulomb, on the elastic normal force only: F_T capped at mu F_N^e.
+  [[nodiscard]] static ContactForces coulomb(const TrialContact& t) {
+    const double ft2 = norm2(t.tangential), limit = t.limit;
+    const bool sliding = ft2 > limit * limit;
+    const double cap = limit / std::sqrt(std::max(ft2, limit * limit));  // = limit/|F_T| if sliding
+    return ContactForces{t.normal_elastic, t.normal_viscous, t.tangential * (sliding ? cap : 1.0), sliding};
   }
 
   /// Duration of a contact loaded to force F (linearised at K_N(F)): pi sqrt(m_r / K_N).

@@ -96,6 +96,9 @@ void pair_forces_range(const PairLoopInput& in, const Law& law, const LeesEdward
   const double range = a + (wet ? bridge_rule.rupture_distance : 0.0);
   const double range2 = range * range;
   const double touch2 = largest_square_with_root_at_most(a);
+  // Every law is its contact value at every overlap (capillary_laws.hpp): one evaluation per
+  // call serves all its contacts.
+  const double contact_capillary = wet ? capillary_law.force(0.0) : 0.0;
 
   const Vec3* position = grains.position.data();
   const Vec3* velocity = grains.velocity.data();
@@ -231,10 +234,7 @@ void pair_forces_range(const PairLoopInput& in, const Law& law, const LeesEdward
       batch.previous[c] = delta_before;
       pflags[k] = flags | PairFlag::touching | (wet ? PairFlag::bridged : 0);
     }
-    if constexpr (wet)  // vectorised, like the distant bridges' forces below
-      for (std::size_t c = 0; c < nc; ++c) batch.capillary[c] = capillary_law.force(batch.dist[c] - a);
-    else
-      for (std::size_t c = 0; c < nc; ++c) batch.capillary[c] = 0.0;
+    for (std::size_t c = 0; c < nc; ++c) batch.capillary[c] = contact_capillary;
     //    Pairs apart: contacts that ended, bridges that formed, held or broke, distant bridges.
     std::size_t nb = 0;
     for (std::size_t u = 0; u < n_apart; ++u) {
