@@ -1,6 +1,6 @@
 #pragma once
 // A batch of contacts in structure-of-arrays form, and the contact law applied to all of them in
-// one loop that the compiler vectorises (the law is branch-free, hertz_mindlin.hpp). The pair loop
+// two loops that the compiler vectorises (the law is branch-free, hertz_mindlin.hpp). The pair loop
 // (pair_forces.hpp) gathers the touching pairs of a stretch of the pair list into a batch, runs
 // the law on it, and scatters the forces back: gathers and scatters are indexed and stay scalar,
 // the arithmetic of the law, which is most of the work, runs several contacts per instruction.
