@@ -2,8 +2,8 @@
 // vectorised part of the pair loop, apart from its gathers and scatters: a quarter of the dry
 // step on 1 thread, bound by its chains of divisions and roots (docs/performance.md). A batch
 // of 64 contacts of the dry workload (kappa = 8400, deflections ~1e-3 a, stored tangential
-// forces, half of them unloading) is evaluated again and again in L1. The law is branch-free, so its cost does not depend on
-// which contacts slide. Items are contacts.
+// forces, half of them unloading) is evaluated again and again in L1. The law is branch-free,
+// so its cost does not depend on which contacts slide. Items are contacts.
 //   build-native/wetgran_bench --benchmark_filter=ContactLaw
 #include <benchmark/benchmark.h>
 
