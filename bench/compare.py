@@ -22,6 +22,18 @@ def wetgran(build, workload, threads, steps):
     return r["particle_steps_per_second"], r
 
 
+def core_sharing(build):
+    """How the 2 logical CPUs run now: a VM's may be 2 cores at one time, 1 core's 2 threads at another."""
+    return run_json([str(build / "wetgran_core_sharing")])
+
+
+def on_two_cpus(build, run):
+    """A 2-thread run, with the state of the CPUs just before it (bounds its speed-up)."""
+    cores = core_sharing(build)
+    v, r = run()
+    return v, {**r, "cores_before": cores}
+
+
 def lammps(style, ranks, steps, skin):
     r = run_json([str(ROOT / "bench/peer/lammps/run_lammps.sh"), style, str(ranks), str(skin), str(steps)])
     return r["particle_steps_per_second"], r
@@ -46,16 +58,17 @@ def main():
         # One pair: LAMMPS (the dry peer figure) then wetgran on every workload, alternating.
         lam = {
             "lammps_1r": lammps("granular", 1, args.steps, args.lammps_skin),
-            "lammps_2r": lammps("granular", 2, args.steps, args.lammps_skin),
+            "lammps_2r": on_two_cpus(build, lambda: lammps("granular", 2, args.steps, args.lammps_skin)),
             "lammps_hh_1r": lammps("hertz_history", 1, args.steps, args.lammps_skin),
-            "lammps_hh_2r": lammps("hertz_history", 2, args.steps, args.lammps_skin),
+            "lammps_hh_2r": on_two_cpus(build, lambda: lammps("hertz_history", 2, args.steps, args.lammps_skin)),
         }
         for k, (v, r) in lam.items():
             peer[k].append(v)
             raw.append({"pair": p, "run": k, **r})
         for w in workloads:
             for t in (1, 2):
-                v, r = wetgran(build, w, t, args.steps)
+                v, r = (wetgran(build, w, t, args.steps) if t == 1
+                        else on_two_cpus(build, lambda: wetgran(build, w, t, args.steps)))
                 samples[w][f"wetgran_{t}t"].append(v)
                 raw.append({"pair": p, "run": f"wetgran_{w}_{t}t", **r})
             ratios[w]["ratio_1t"].append(samples[w]["wetgran_1t"][-1] / lam["lammps_1r"][0])
@@ -76,6 +89,9 @@ def main():
         e = results[w]
         print(f"{w:8} {e['wetgran_1t']:12.3g} {e['wetgran_2t']:12.3g} {e['lammps_1r']:12.3g} {e['lammps_2r']:12.3g} "
               f"{e['ratio_1t']:9.2f} {e['ratio_2t']:9.2f} {e['ratio_hh_1t']:9.2f} {e['ratio_hh_2t']:9.2f}")
+    states = [r["cores_before"]["two_threads"] for r in raw if "cores_before" in r]
+    print("the 2 CPUs before the 2-thread runs: " +
+          ", ".join(f"{states.count(s)} x {s}" for s in dict.fromkeys(states)))
 
 
 if __name__ == "__main__":
