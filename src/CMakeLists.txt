@@ -31,6 +31,7 @@ add_executable(wetgran
   wetgran/app/main.cpp
   wetgran/app/run_command.cpp
   wetgran/app/report_command.cpp
+  wetgran/app/packing_command.cpp
   wetgran/app/run_driver.cpp
   wetgran/app/progress.cpp
   wetgran/app/sweep_command.cpp

@@ -17,6 +17,8 @@ add_test(NAME app.cli_resume COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/app/cli_resume_
 set_tests_properties(app.cli_resume PROPERTIES LABELS app TIMEOUT 900)  # ~2 min in Release, 5+ under the sanitizers
 add_test(NAME app.keep_sweep COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/app/keep_sweep_test.sh ${PROJECT_SOURCE_DIR}/scripts/keep-sweep)
 set_tests_properties(app.keep_sweep PROPERTIES LABELS app TIMEOUT 60)
+add_test(NAME app.packing_from_run COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/app/packing_from_run_test.sh $<TARGET_FILE:wetgran>)
+set_tests_properties(app.packing_from_run PROPERTIES LABELS app TIMEOUT 600)
 
 # The Python sweep and analysis tools (python/wetgran_sweep): unittest with Debian's /usr/bin/python3
 # (numpy, scipy, matplotlib; snakemake for the end-to-end sweep), one ctest entry per test file.

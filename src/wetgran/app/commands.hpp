@@ -8,6 +8,8 @@ namespace wetgran {
 void add_run_command(CLI::App& app);
 void add_demo_command(CLI::App& app);
 void add_report_command(CLI::App& app);
+/// `packing --from RUN --out FILE`: a run's state as the start of another (packing_command.cpp).
+void add_packing_command(CLI::App& app);
 /// `sweep plan|run` and `analyze`: launchers of the Python sweep tools (sweep_command.cpp).
 void add_sweep_commands(CLI::App& app);
 

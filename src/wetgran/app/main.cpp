@@ -1,4 +1,4 @@
-// wetgran: the command-line program. Subcommands: run, demo, report, sweep, analyze (see --help).
+// wetgran: the command-line program. Subcommands: run, demo, report, packing, sweep, analyze (see --help).
 #include <CLI/CLI.hpp>
 
 #include "wetgran/app/commands.hpp"
@@ -12,6 +12,7 @@ int main(int argc, char** argv) {
   wetgran::add_run_command(app);
   wetgran::add_demo_command(app);
   wetgran::add_report_command(app);
+  wetgran::add_packing_command(app);
   wetgran::add_sweep_commands(app);
   CLI11_PARSE(app, argc, argv);
   return wetgran::exit_code();
