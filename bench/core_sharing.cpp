@@ -10,10 +10,12 @@
 // change which of the two bounds a kernel hits from one -march to another.
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <array>
 #include <chrono>
 #include <cstdint>
 #include <thread>
+#include <utility>
 
 namespace {
 
