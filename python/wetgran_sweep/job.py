@@ -3,7 +3,10 @@
 `job RUN_ID`: a finished run (summary.json, same parameters) is left alone; a run directory with a
 checkpoint of the same parameters is resumed (`wetgran run --resume`, bitwise identical to an
 uninterrupted run); anything else starts afresh (`wetgran run base.toml --set ... --force`).
-`packing PID`: makes a shared packing with a throw-away run stopped after its first step.
+`packing PID`: makes a shared packing with a throw-away run stopped after its first step, or a
+start packing (a variant's start_from) from the source run's last checkpoint with `wetgran packing
+--from`. A kept sweep directory has dropped the checkpoints of finished runs: the source is then run
+again from its job in packings/.scratch-PID (resumable), and its summary compared with the kept one.
 
 wetgran runs as a child; SIGTERM/SIGINT/SIGHUP are passed on to it, so a batch system's time limit
 or a Ctrl-C makes it write a checkpoint (exit 130) that the retry resumes. Each attempt's exit code
@@ -104,12 +107,76 @@ def run_job(run_id: str) -> int:
             print(f"{d}: wetgran refused to resume (exit 1); starting again (--restart-refused)", flush=True)
         else:
             print(f"{d}: checkpoint of other parameters ({why}); starting again", flush=True)
-    cmd = [exe, "run", job["base"]]
-    for s in job["set"]:
-        cmd += ["--set", s]
-    cmd += ["--out", d, "--force"]
-    code = _run_forwarding(cmd)
+    code = _run_forwarding(_start_command(exe, job["base"], job["set"], d))
     _record(run_id, code, started)
+    return code
+
+
+def _start_command(exe: str, base: str, set_args: list[str], out: str) -> list[str]:
+    cmd = [exe, "run", base]
+    for s in set_args:
+        cmd += ["--set", s]
+    return cmd + ["--out", out, "--force"]
+
+
+# Delta among them: a source homogeneous when kept may localize when done again on another build.
+COMPARED = ("mu", "phi", "Delta")
+
+
+def _compare_summaries(kept_dir: str, again_dir: str):
+    """How the source run done again compares with the kept one: bitwise the same with the same
+    build; another build (or -march) differs in the last bits, which grow into another trajectory
+    of the same flow."""
+    def means(d):
+        try:
+            with open(os.path.join(d, "summary.json"), encoding="utf-8") as f:
+                s = json.load(f)
+        except (OSError, json.JSONDecodeError):
+            return {}
+        return {k: s[k]["mean"] for k in COMPARED if isinstance(s.get(k), dict)}
+    kept, again = means(kept_dir), means(again_dir)
+    for k in COMPARED:
+        if k in kept and k in again:
+            same = "identical" if kept[k] == again[k] else f"differs by {again[k] - kept[k]:+.3g}"
+            print(f"{k}: {again[k]:.6g} done again, {kept[k]:.6g} kept ({same})", flush=True)
+
+
+def _source_state(pid: str, job: dict, exe: str) -> tuple[int, str]:
+    """(exit code, directory whose checkpoint.bin is the source's last state)."""
+    source = os.path.join("runs", job["from_run"])
+    explicit = params_from_json(job["source"]["explicit"])
+    if not os.path.exists(os.path.join(source, "summary.json")):
+        print(f"{source} has not finished (no summary.json): nothing to start from", file=sys.stderr, flush=True)
+        return 1, source
+    why = config_mismatch(source, explicit)
+    if why is not None:
+        print(f"{source} holds a run of other parameters ({why}); run the sweep so that it is redone",
+              file=sys.stderr, flush=True)
+        return 1, source
+    if os.path.exists(os.path.join(source, "checkpoint.bin")):
+        return 0, source
+    scratch = os.path.join("packings", f".scratch-{pid}")
+    print(f"{source} has no checkpoint.bin (a kept sweep directory drops those of finished runs): "
+          f"running it again in {scratch} for its last state", flush=True)
+    if os.path.exists(os.path.join(scratch, "summary.json")) and config_mismatch(scratch, explicit) is None:
+        code = 0
+    elif os.path.exists(os.path.join(scratch, "checkpoint.bin")) and config_mismatch(scratch, explicit) is None:
+        code = _run_forwarding([exe, "run", "--resume", scratch])
+    else:
+        code = _run_forwarding(_start_command(exe, job["base"], job["source"]["set"], scratch))
+    if code == 0:
+        _compare_summaries(source, scratch)
+    return code, scratch
+
+
+def _start_packing_job(pid: str, job: dict, started: float) -> int:
+    exe = wetgran_executable()
+    code, state = _source_state(pid, job, exe)
+    if code == 0:
+        code = _run_forwarding([exe, "packing", "--from", state, "--out", job["file"], "--force"])
+    if code == 0 and state.startswith("packings"):
+        shutil.rmtree(state, ignore_errors=True)
+    _record("packing-" + pid, code, started)
     return code
 
 
@@ -119,6 +186,8 @@ def packing_job(pid: str) -> int:
     if os.path.exists(job["file"]):
         print(f"{job['file']} exists; nothing to do", flush=True)
         return 0
+    if "from_run" in job:
+        return _start_packing_job(pid, job, started)
     exe = wetgran_executable()
     scratch = os.path.join("packings", f".scratch-{pid}")
     cmd = [exe, "run", job["base"]]

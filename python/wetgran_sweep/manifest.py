@@ -7,7 +7,8 @@
                         when its content changes, so that Snakemake (mtime trigger) reruns a run
                         exactly when its parameters changed
       runs/<id>/        wetgran run directories (config.toml, timeseries.csv, summary.json, ...)
-      packings/<pid>.bin  shared packings, one per (N, seed) and packing parameters
+      packings/<pid>.bin  shared packings, one per (N, seed) and packing parameters; from_<run>_<hash>.bin:
+                        the last state of a run that other runs start from (a variant's start_from)
       logs/<id>.log     job output (appended across attempts); logs/<id>.status.json: last exit code
       analysis/         `wetgran analyze` output
 """
@@ -21,7 +22,7 @@ import os
 import shutil
 
 from .plan import packing_steps, runtime_minutes, shear_steps
-from .spec import Sweep, same_value
+from .spec import Sweep, packing_file, same_value
 
 FORMAT = 1
 
@@ -65,14 +66,10 @@ def _date_before(job_path: str, output_path: str):
         os.utime(job_path, (t - 1.0, t - 1.0))
 
 
-def packing_file(pid: str) -> str:
-    return f"packings/{pid}.bin"
-
-
 def config_mismatch(run_dir: str, params: dict) -> str | None:
-    """None when run_dir/config.toml holds these parameters (packing.file aside; pass the values
-    the sweep decides, Run.explicit), else the first difference as text. A missing or unreadable
-    config.toml is a mismatch."""
+    """None when run_dir/config.toml holds these parameters (pass the values the sweep decides,
+    Run.explicit: packing.file is among them only for a run that starts from another run's state),
+    else the first difference as text. A missing or unreadable config.toml is a mismatch."""
     import tomllib
 
     from .schema import canonical
@@ -82,8 +79,6 @@ def config_mismatch(run_dir: str, params: dict) -> str | None:
     except (OSError, tomllib.TOMLDecodeError) as e:
         return f"no readable config.toml ({e})"
     for key, want in params.items():
-        if key == "packing.file":
-            continue
         section, name = key.split(".")
         if section not in doc or name not in doc[section]:
             return f"{key} missing from config.toml"
@@ -119,23 +114,34 @@ def write_sweep_dir(sweep: Sweep, out: str, speed: float, max_runtime: float | N
         summary = os.path.join(out, "runs", r.id, "summary.json")
         if os.path.exists(summary) and config_mismatch(os.path.dirname(summary), r.explicit) is None:
             _date_before(path, summary)
-        runs.append({"id": r.id, "point": r.point, "groups": r.groups, "seed": r.seed,
+        runs.append({"id": r.id, "point": r.point, "groups": r.groups, "seed": r.seed, "start_from": r.start_from,
                      "overrides": {k: jsonable(v) for k, v in r.overrides.items()},
                      "params": params, "packing": pf, "core_hours": core_h,
                      "runtime_min": runtime_minutes(core_h, max_runtime)})
     packings = {}
     for pid, info in sweep.packings.items():
         run = sweep.run(info["run"])
-        set_args = run.set_arguments(None)
-        job = {"id": pid, "base": "base.toml", "base_sha256": base_sha, "set": set_args,
-               "file": packing_file(pid)}
+        if "from_run" in info:
+            # The source's last checkpoint, or, when a kept sweep directory has dropped it, the
+            # source run done again from its job (job.py).
+            run = sweep.run(info["from_run"])
+            job = {"id": pid, "base": "base.toml", "base_sha256": base_sha, "file": packing_file(pid),
+                   "from_run": run.id,
+                   "source": {"set": run.set_arguments(packing_file(run.packing) if run.packing else None),
+                              "explicit": {k: jsonable(v) for k, v in run.explicit.items()}}}
+        else:
+            job = {"id": pid, "base": "base.toml", "base_sha256": base_sha, "set": run.set_arguments(None),
+                   "file": packing_file(pid)}
         path = os.path.join(out, "jobs", f"packing-{pid}.json")
         _write_if_changed(path, json.dumps(job, indent=1) + "\n")
         if os.path.exists(os.path.join(out, packing_file(pid))):
             _date_before(path, os.path.join(out, packing_file(pid)))
-        core_h = run.params["system.N"] * packing_steps(run.params) / speed / 3600.0
+        steps = shear_steps(run.params) if "from_run" in info else packing_steps(run.params)
+        core_h = run.params["system.N"] * steps / speed / 3600.0
         packings[pid] = {"file": packing_file(pid), "run": run.id, "N": info["N"], "seed": info["seed"],
                          "runtime_min": runtime_minutes(core_h, max_runtime)}
+        if "from_run" in info:
+            packings[pid]["from_run"] = info["from_run"]
     manifest = {
         "format": FORMAT, "name": sweep.name, "sweep_file": sweep.path, "base_file": sweep.base_path,
         "grid_keys": sweep.grid_keys, "axis_keys": sweep.axis_keys, "variants": list(sweep.variants),

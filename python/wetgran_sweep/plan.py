@@ -176,11 +176,24 @@ def plan_rows(sweep: Sweep, out: str, speed: float) -> list[dict]:
 def packing_rows(sweep: Sweep, out: str, speed: float) -> list[dict]:
     rows = []
     for pid, info in sweep.packings.items():
-        p = sweep.run(info["run"]).params
-        steps = packing_steps(p)
         exists = os.path.exists(os.path.join(out, "packings", pid + ".bin"))
-        rows.append({"id": pid, "N": p["system.N"], "seed": p["system.seed"], "steps": steps,
-                     "core_hours": p["system.N"] * steps / speed / 3600.0, "status": "done" if exists else "new"})
+        row = {"id": pid, "status": "done" if exists else "new", "from_run": info.get("from_run")}
+        if row["from_run"]:
+            # Free from the source's last checkpoint; a finished source without one (a kept sweep
+            # directory) is run again for it.
+            source = sweep.run(row["from_run"])
+            p = source.params
+            d = run_dir(out, source)
+            again = not exists and os.path.exists(os.path.join(d, "summary.json")) and \
+                not os.path.exists(os.path.join(d, "checkpoint.bin"))
+            steps = shear_steps(p) if again else 0.0
+            row["source_again"] = again
+        else:
+            p = sweep.run(info["run"]).params
+            steps = packing_steps(p)
+        row.update({"N": p["system.N"], "seed": p["system.seed"], "steps": steps,
+                    "core_hours": p["system.N"] * steps / speed / 3600.0})
+        rows.append(row)
     return rows
 
 
@@ -202,7 +215,7 @@ def format_plan(sweep: Sweep, out: str, speed: float, speed_source: str) -> str:
         for g in r.groups:
             groups[g] = groups.get(g, 0) + 1
     lines.append(f"sweep {sweep.name}: {len(rows)} runs ("
-                 + ", ".join(f"{g} {n}" for g, n in groups.items()) + f"), {len(packs)} shared packing(s)")
+                 + ", ".join(f"{g} {n}" for g, n in groups.items()) + f"), {len(packs)} packing(s)")
     lines.append(f"sweep file {sweep.path}; base config {sweep.base_path}")
     lines.append(f"output directory {os.path.abspath(out)}")
     lines.append(f"speed {speed:.3g} particle-steps/s per core: {speed_source}")
@@ -224,8 +237,13 @@ def format_plan(sweep: Sweep, out: str, speed: float, speed_source: str) -> str:
         lines.append("  ".join(c.ljust(w) for c, w in zip(t, widths)).rstrip())
     lines.append("")
     for p in packs:
-        lines.append(f"packing {p['id']} ({p['status']}): N = {p['N']}, seed = {p['seed']}, "
-                     f"~{p['steps']:.3g} steps, ~{p['core_hours']:.3f} core-h (rough)")
+        if p["from_run"]:
+            how = (f"{p['from_run']} run again (its checkpoint was dropped), ~{p['core_hours']:.3g} core-h"
+                   if p["source_again"] else f"the last checkpoint of {p['from_run']}")
+            lines.append(f"packing {p['id']} ({p['status']}): start state, {how}")
+        else:
+            lines.append(f"packing {p['id']} ({p['status']}): N = {p['N']}, seed = {p['seed']}, "
+                         f"~{p['steps']:.3g} steps, ~{p['core_hours']:.3f} core-h (rough)")
     total = sum(r["core_hours"] for r in rows) + sum(p["core_hours"] for p in packs)
     remaining = sum(r["remaining_core_hours"] for r in rows) + sum(
         p["core_hours"] for p in packs if p["status"] != "done")

@@ -46,6 +46,7 @@ class RunResult:
     status: str
     summary: dict | None
     dir: str
+    start_from: str = ""  # the run whose last state this one started from; "" for a packing
 
     def mean(self, name: str) -> float:
         e = (self.summary or {}).get(name)
@@ -85,7 +86,8 @@ def collect(sweep_dir: str, manifest: dict) -> list[RunResult]:
             status = "partial"
         else:
             status = "missing"
-        out.append(RunResult(r["id"], r["point"], r["groups"], r["seed"], r["params"], status, summary, d))
+        out.append(RunResult(r["id"], r["point"], r["groups"], r["seed"], r["params"], status, summary, d,
+                             r.get("start_from") or ""))
     return out
 
 
@@ -180,14 +182,15 @@ def results_table(runs: list[RunResult], manifest: dict, delta_max: float, warn:
     for want in ("mu", "phi", "Delta", "z", "z_c", "z_d", "beta"):
         if done and want not in names:
             warn.add(f"column {want} is in no summary.json: NaN in the tables")
-    cols = ["id", "point", "groups", "status"] + param_columns(manifest) + list(META) + \
+    cols = ["id", "point", "groups", "status", "start_from"] + param_columns(manifest) + list(META) + \
         ["S", "S_error", "localized", "phi_profile_contrast"] + \
         [f"{c}_drift{z}" for c in DRIFT_COLUMNS for z in ("", "_z")]
     for n in names:
         cols += [n, n + "_error"]
     rows = []
     for r in runs:
-        row = {"id": r.id, "point": r.point, "groups": "+".join(r.groups), "status": r.status}
+        row = {"id": r.id, "point": r.point, "groups": "+".join(r.groups), "status": r.status,
+               "start_from": r.start_from}
         for k in param_columns(manifest):
             row[k] = format_value(r.params.get(k, ""))
         s = r.summary or {}
@@ -273,13 +276,14 @@ def points_table(pts: list[Point], manifest: dict) -> tuple[list[str], list[dict
     for p in pts:
         names += [n for n in p.mean if n not in names]
     pcols = [k for k in param_columns(manifest) if k != "system.seed"]
-    cols = ["point", "groups", "replicas", "seeds"] + pcols + ["localized", "localized_replicas_left_out"]
+    cols = ["point", "groups", "replicas", "seeds", "start_from"] + pcols + ["localized", "localized_replicas_left_out"]
     for n in names:
         cols += [n, n + "_error", n + "_spread"]
     rows = []
     for p in pts:
         row = {"point": p.point, "groups": "+".join(p.groups), "replicas": len(p.runs),
                "seeds": " ".join(str(r.seed) for r in p.runs),
+               "start_from": " ".join(r.start_from for r in p.runs if r.start_from),
                "localized": "" if p.localized is None else str(p.localized).lower(),
                "localized_replicas_left_out": " ".join(r.id for r in p.localized_runs)}
         for k in pcols:

@@ -5,7 +5,7 @@ A sweep file names a base config and the values to vary:
     [sweep]    base = "../examples/wet_standard.toml", replicas = 3, name, seeds, digits
     [set]      "section.key" = value          fixed overrides of every run
     [grid]     "section.key" = list | range   the Cartesian product (first key outermost)
-    [variants.NAME]  at = {...}, "section.key" = list | range, replicas = 1
+    [variants.NAME]  at = {...}, "section.key" = list | range, replicas = 1, start_from = {...}
     [packings] shared = true
     [analysis] delta_max = 0.2, quasistatic_I = 0.01, acceptance = 0.05
     [cost]     speed = 2e6
@@ -14,6 +14,11 @@ Runs with the same effective parameters are one run (a variant point that coinci
 point is the grid run, listed in both groups). A run's id is built from its grid values (always)
 and the other values that differ from the base (for example `Pstar1_I0.1_lawsoulie_s2`), so it
 depends only on the run's parameters, never on the order of the file.
+
+A variant with `start_from = {"section.key" = value, ...}` starts each of its runs from the last
+state of the sweep's run at those values (other keys as in [set] and the base) with the same seed,
+instead of from a packing: the source's final checkpoint becomes a start packing
+(`wetgran packing --from`), and the run's id gets `_from<values>` before its seed.
 """
 
 from __future__ import annotations
@@ -55,6 +60,8 @@ class Run:
     packing: str | None = None    # id of the shared packing, None if the run makes its own
     explicit: dict[str, object] = field(default_factory=dict)  # base config values <- overrides: what the
     # sweep decides (not wetgran's defaults, so that a key added to wetgran later changes no run)
+    start_spec: dict[str, object] | None = None  # a variant's start_from table, None: from a packing
+    start_from: str | None = None  # id of the run whose last state this run starts from
 
     def set_arguments(self, packing_file: str | None) -> list[str]:
         args = [f"{k}={toml_value(v)}" for k, v in self.overrides.items()]
@@ -253,6 +260,20 @@ def _id_text(text: str) -> str:
     return re.sub(r"[^A-Za-z0-9.+-]", "", text)
 
 
+def packing_file(pid: str) -> str:
+    return f"packings/{pid}.bin"
+
+
+def start_packing_id(source: Run) -> str:
+    """The start packing made from a source run's last state. Its id hashes what the sweep decides
+    about the source, so that a source run with other parameters gives another file (and the runs
+    that start from it, whose packing.file changes, start again)."""
+    decided = {"explicit": {k: format_value(v) for k, v in sorted(source.explicit.items())},
+               "packing": source.packing}
+    digest = hashlib.sha256(json.dumps(decided, sort_keys=True).encode()).hexdigest()[:8]
+    return f"from_{source.id}_{digest}"
+
+
 def packing_id(params: dict) -> str:
     relevant = {k: format_value(v) for k, v in sorted(params.items())
                 if k.split(".")[0] not in PACKING_IRRELEVANT_SECTIONS and k not in PACKING_IRRELEVANT_KEYS}
@@ -407,7 +428,8 @@ def build_sweep(doc: dict, path: str, schema: Schema, base_text: str | None = No
             axes = {k: _values(schema, k, v, w, digits) for k, v in flat.items()}
             points.append(axes)
         own = {k: _values(schema, k, v, where, digits)
-               for k, v in _flatten(vt, where, reserved=("at", "replicas", "seeds")).items()}
+               for k, v in _flatten(vt, where, reserved=("at", "replicas", "seeds", "start_from")).items()}
+        start = _start_from(schema, vt, where)
         for p in points:
             both = sorted(set(p) & set(own))
             if both:
@@ -420,7 +442,7 @@ def build_sweep(doc: dict, path: str, schema: Schema, base_text: str | None = No
                 raise SweepError(f"{where}: {SEED} varied while replicas/seeds also set the seed")
             if "packing.file" in p:
                 raise SweepError(f"{where}: packing.file is managed by the sweep, not a sweep key")
-        variants[vname] = {"points": points, "own": own, "seeds": seeds}
+        variants[vname] = {"points": points, "own": own, "seeds": seeds, "start": start}
 
     if not grid and not variants:
         raise SweepError(f"{path}: nothing to run; give a [grid] and/or [variants.NAME] tables")
@@ -433,12 +455,13 @@ def build_sweep(doc: dict, path: str, schema: Schema, base_text: str | None = No
                     axis_keys.append(k)
     if SEED in axis_keys:
         axis_keys.remove(SEED)
-    short = _short_names(axis_keys)
+    start_keys = [k for v in variants.values() for k in (v["start"] or {}) if k not in axis_keys]
+    short = _short_names(axis_keys + list(dict.fromkeys(start_keys)))
 
     runs: list[Run] = []
     by_params: dict[str, Run] = {}
 
-    def add(values: dict[str, object], seed: int, group: str):
+    def add(values: dict[str, object], seed: int, group: str, start: dict | None = None):
         overrides = dict(set_values)
         overrides.update(values)
         if SEED not in values and (seeded or SEED not in set_values):
@@ -448,7 +471,8 @@ def build_sweep(doc: dict, path: str, schema: Schema, base_text: str | None = No
         params.update(overrides)
         label = ", ".join(f"{k} = {format_value(v)}" for k, v in values.items())
         _check_cross_keys(params, f"[{'grid' if group == 'grid' else 'variants.' + group}] run at {label}")
-        sig = json.dumps({k: format_value(v) for k, v in sorted(params.items())})
+        sig = json.dumps({"params": {k: format_value(v) for k, v in sorted(params.items())},
+                          "start": {k: format_value(v) for k, v in sorted((start or {}).items())} if start else None})
         if sig in by_params:
             r = by_params[sig]
             if group not in r.groups:
@@ -457,12 +481,16 @@ def build_sweep(doc: dict, path: str, schema: Schema, base_text: str | None = No
         parts = [short[k] + _id_text(format_value(params[k])) for k in axis_keys
                  if k in grid or (k in params and not same_value(params[k], reference[k]))]
         point = "_".join(parts) or "base"
+        if start:
+            differ = [k for k in start if not same_value(start[k], params[k])] or list(start)
+            point += "_from" + "+".join(short[k] + _id_text(format_value(start[k])) for k in differ)
         run_id = f"{point}_s{seed}"
         if any(r.id == run_id for r in runs):
             raise SweepError(f"two different runs would both be called {run_id}; rename a variant key "
                              "or report this as a bug")
-        r = Run(run_id, point, [group], seed, overrides, params, explicit={**base_values, **overrides})
-        if shared:
+        r = Run(run_id, point, [group], seed, overrides, params, explicit={**base_values, **overrides},
+                start_spec=start)
+        if shared and not start:
             r.packing = packing_id(params)
         by_params[sig] = r
         runs.append(r)
@@ -480,12 +508,66 @@ def build_sweep(doc: dict, path: str, schema: Schema, base_text: str | None = No
             for at_values in product(p):
                 for own_values in product(v["own"]):
                     for seed in v["seeds"]:
-                        add({**at_values, **own_values}, seed, vname)
+                        add({**at_values, **own_values}, seed, vname, v["start"])
+    _resolve_starts(runs, reference)
 
     packings: dict[str, dict] = {}
     for r in runs:
         if r.packing and r.packing not in packings:
             packings[r.packing] = {"run": r.id, "N": r.params["system.N"], "seed": r.seed}
+            if r.start_from:
+                packings[r.packing]["from_run"] = r.start_from
     return Sweep(name, os.path.abspath(path), base_path, base_text, base_values, set_values,
                  list(grid), axis_keys, variants, runs, packings, shared, analysis, cost, schema,
                  reference)
+
+
+def _start_from(schema: Schema, vt: dict, where: str) -> dict[str, object] | None:
+    if "start_from" not in vt:
+        return None
+    raw = vt["start_from"]
+    example = 'e.g. start_from = {"capillary.Pstar" = 0.1, "shear.I" = 0.178}'
+    if not isinstance(raw, dict) or not raw:
+        raise SweepError(f"{where} start_from: must be a table of section.key = value naming the run whose "
+                         f"last state starts this variant's runs, {example}")
+    start = {}
+    for k, v in _flatten(raw, f"{where} start_from").items():
+        if isinstance(v, (list, dict)):
+            raise SweepError(f"{where} start_from {k}: takes one value (it names one run per seed), {example}")
+        if k in (SEED, "packing.file"):
+            raise SweepError(f"{where} start_from {k}: not allowed; each run starts from the source run of "
+                             "its own seed, and the sweep manages packing.file")
+        start[k] = schema.check(k, v, f"{where} start_from")
+    return start
+
+
+def _resolve_starts(runs: list[Run], reference: dict):
+    """Each run with a start_from table starts from the run (of a packing, same seed) whose
+    parameters are [set] and the base with the table's values."""
+    def sig(params: dict) -> str:
+        return json.dumps({k: format_value(v) for k, v in sorted(params.items())})
+
+    plain = {sig(r.params): r for r in runs if r.start_spec is None}
+    for r in runs:
+        if r.start_spec is None:
+            continue
+        where = f"[variants.{r.groups[0]}] start_from"
+        values = ", ".join(f"{k} = {format_value(v)}" for k, v in r.start_spec.items())
+        want = dict(reference)
+        want.update(r.start_spec)
+        want[SEED] = r.seed
+        source = plain.get(sig(want))
+        if source is None:
+            near = [o for o in runs if o.start_spec is None
+                    and all(same_value(o.params[k], v) for k, v in r.start_spec.items())]
+            seen = (f"runs at these values: {', '.join(o.id for o in near)}" if near else
+                    "no run of the sweep has these values")
+            raise SweepError(f"{where} = {{{values}}}: the sweep has no run at these values (other keys as in "
+                             f"[set] and the base) with seed {r.seed}, which {r.id} would start from; {seen}. "
+                             "Add the source point to [grid] or to a variant with these seeds")
+        if source.params["system.N"] != r.params["system.N"]:
+            raise SweepError(f"{where} = {{{values}}}: {source.id} has system.N = {source.params['system.N']}, "
+                             f"{r.id} has {r.params['system.N']}; a run starts from a state of its own N")
+        r.start_from = source.id
+        r.packing = start_packing_id(source)
+        r.explicit["packing.file"] = packing_file(r.packing)
