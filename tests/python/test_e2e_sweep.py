@@ -8,7 +8,8 @@ half a strain unit, one shared packing; tests/python/data/tiny_sweep.toml):
 - a finished sweep directory kept as results only and checked out anew (file times lost) reruns
   nothing;
 - a run stopped with a checkpoint (exit 130) is partial, not failed, and resumes;
-- a job that fails is retried once and reported with the tail of its log.
+- a job that fails is retried once and reported with the tail of its log, which keeps the output
+  of both attempts.
 """
 
 import csv
@@ -208,6 +209,9 @@ exec {wetgran()} "$@"
             s = json.load(f)
         self.assertEqual(s["exit"], 3)
         self.assertEqual(s["attempts"], 2)  # the first try and one retry
+        with open(os.path.join(out, "logs", "Pstar1_I0.1_lawsoulie_s5.log")) as f:
+            log = f.read()
+        self.assertEqual(log.count("=== wetgran sweep job Pstar1_I0.1_lawsoulie_s5"), 2, log)  # both attempts kept
         plan = subprocess.run(["/usr/bin/python3", "-m", "wetgran_sweep", "sweep", "plan", SWEEP, "--out", out],
                               capture_output=True, text=True, env=env,
                               cwd=os.path.join(os.path.dirname(os.path.dirname(DATA)), "..", "python"))
