@@ -110,6 +110,8 @@ TEST(Dynamics, ServoRescalingCarriesTheMeanFlowWithTheCell) {
   // layer there at large I.
   const int n = 60;
   SimulationParameters p = small_parameters(n, std::numeric_limits<double>::infinity(), 0.562);
+  p.barostat.mass = 1.0;  // a heavy, slow piston: L2 moves by ~2 % and the gas stays free
+  p.barostat.damping = 5.0;
   Packing gas = random_gas(n, 0.01, 1.0, 11);
   std::mt19937_64 rng(5);
   std::normal_distribution<double> gauss(0.0, 0.02);
@@ -197,20 +199,27 @@ TEST(Dynamics, TotalForceAndTorqueBalance) {
 
 TEST(Dynamics, ServoHoldsSigma22AtP) {
   // Small wet system sheared at I = 0.1 for 3 strain units: after the first strain unit the mean
-  // sigma_22 sits at P within a few %, and the cell has dilated from the packing.
+  // sigma_22 sits at P within a few %, and the cell has dilated from the packing. The default
+  // servo also keeps the fluctuations of sigma_22 small (MODEL.md 2): at N = 400 their standard
+  // deviation is ~0.06 P, against ~0.3 P with the heavy, slow piston of the first defaults (mass 1,
+  // damping 5), which rang on the packing (docs/validation.md).
   SimulationParameters p = small_parameters(400, 1.0, 0.1);
   Simulation sim(p, small_packing(400).grains, small_packing(400).cell);
   const double L2_start = sim.cell().L2();
-  double sum = 0.0;
+  double sum = 0.0, sum2 = 0.0;
   long n = 0;
   while (sim.strain() < 3.0) {
     sim.step();
     if (sim.strain() > 1.0 && sim.steps() % 50 == 0) {
-      sum += measure_stress(sim.grains(), sim.pairs(), sim.cell()).total[1][1];
+      const double s22 = measure_stress(sim.grains(), sim.pairs(), sim.cell()).total[1][1];
+      sum += s22;
+      sum2 += s22 * s22;
       ++n;
     }
   }
-  EXPECT_NEAR(sum / n, 1.0, 0.04);
+  const double mean = sum / n;
+  EXPECT_NEAR(mean, 1.0, 0.04);
+  EXPECT_LT(std::sqrt(sum2 / n - mean * mean), 0.12) << "sigma_22 fluctuates by more than a few % of P";
   EXPECT_GT(sim.cell().L2(), L2_start * 1.02) << "a sheared dense packing dilates";
 }
 

@@ -54,15 +54,16 @@ struct BarostatParameters {
   bool enabled = true;  ///< false: L2 fixed (fixed-volume shear, e.g. to compare with LAMMPS)
   /// Cell "piston" mass per grain at I = reference_I, in m: M_L = mass N (reference_I / I)^2.
   /// With eta_L below, the piston's inertial time M_L / eta_L is then a fixed number of strain
-  /// units, 0.53 at the defaults (N = 4000): a heavier piston (in strain units) is thrown far past
-  /// the steady height by the stress spike of the start of the shear (docs/model-notes.md).
-  double mass = 1.0;
+  /// units, 0.027 at the defaults (N = 4000). A light piston follows the stress: with mass 1 and
+  /// damping 5 (the defaults until 2026-12-17) it rang on the packing, and sigma_22 fluctuated by
+  /// 10-17 % of P about its mean, against MODEL.md's few % (docs/validation.md, servo speed).
+  double mass = 0.01;
   static constexpr double reference_I = 0.1;
   /// Piston damping, dimensionless: eta_L = damping x L1 L3 P / (gammadot L2), so that a stress
   /// error sigma_22 - P drives the overdamped cell at the strain rate
   /// dL2/dt / L2 = (gammadot / damping) (sigma_22 - P) / P: the servo relaxes in a number of strain
   /// units that does not depend on I, the stiffness or the piston mass.
-  double damping = 5.0;
+  double damping = 1.0;
 };
 
 struct NeighborParameters {
