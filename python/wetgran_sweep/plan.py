@@ -238,8 +238,12 @@ def format_plan(sweep: Sweep, out: str, speed: float, speed_source: str) -> str:
     lines.append("")
     for p in packs:
         if p["from_run"]:
-            how = (f"{p['from_run']} run again (its checkpoint was dropped), ~{p['core_hours']:.3g} core-h"
-                   if p["source_again"] else f"the last checkpoint of {p['from_run']}")
+            if p["status"] == "done":
+                how = f"made from {p['from_run']}"
+            elif p["source_again"]:
+                how = f"{p['from_run']} run again (its checkpoint was dropped), ~{p['core_hours']:.3g} core-h"
+            else:
+                how = f"from the last checkpoint of {p['from_run']}"
             lines.append(f"packing {p['id']} ({p['status']}): start state, {how}")
         else:
             lines.append(f"packing {p['id']} ({p['status']}): N = {p['N']}, seed = {p['seed']}, "
