@@ -20,8 +20,8 @@ import time
 from . import laws
 from .errors import SweepError
 from .manifest import load_manifest
-from .results import (DRIFT_COLUMNS, DRIFT_Z_MAX, PROFILE_CONTRAST_MAX, Warnings, collect, points, points_table,
-                      profile_contrast, results_table, write_csv)
+from .results import (DRIFT_COLUMNS, DRIFT_Z_MAX, PROFILE_CONTRAST_MAX, SIGMA_22_STD_MAX, Warnings, collect, points,
+                      points_table, profile_contrast, results_table, write_csv)
 from .spec import format_value
 
 # REFERENCE.md (shared project notes): fits over 1e-4 <= I <= 0.56 for the standard model.
@@ -236,6 +236,11 @@ def make_report(manifest, sweep_dir, runs, results, pts, fams, locus, mc, eff, f
              "its own batch means; `<name>_drift`, `<name>_drift_z` in results.csv): "
              + (", ".join(f"{i} ({c} {d:+.3g}, {z:+.1f} errors)" for i, c, d, z in moving) if moving else "none")
              + ". Their means are of a flow still changing, and their error bars too small.")
+    loose = [(r["id"], r["sigma_22_std"]) for r in results if r["sigma_22_std"] > SIGMA_22_STD_MAX]
+    L.append(f"**Servo**: runs whose sigma_22 scatters by more than {SIGMA_22_STD_MAX:g} P about its mean in the "
+             "steady window (standard deviation of the rows, `sigma_22_std` in results.csv; MODEL.md asks for a "
+             "few %): " + (f"{len(loose)} of {len(results)}, " + ", ".join(f"{i} ({v:.3g})" for i, v in loose)
+                           if loose else "none") + ".")
     if warn.messages:
         L.append("")
         L.append("**Warnings**: " + "; ".join(warn.messages) + ".")

@@ -151,14 +151,38 @@ def drift_between_thirds(x, batches: int = 5) -> tuple[float, float]:
     return drift, (drift / e if e > 0 else math.nan)
 
 
-def steady_drift(run_dir: str, strain_discarded: float) -> dict[str, tuple[float, float]]:
-    """drift_between_thirds of each DRIFT_COLUMNS series of timeseries.csv over the steady window
-    (strain >= strain_discarded); NaNs where the file or a column is missing."""
-    out = {c: (math.nan, math.nan) for c in DRIFT_COLUMNS}
+# MODEL.md 2: sigma_22 fluctuations about P in steady state should be a few % of P. Runs whose
+# rows scatter by more than this (standard deviation, in P) are listed in report.md.
+SIGMA_22_STD_MAX = 0.05
+
+
+def steady_rows(run_dir: str, strain_discarded: float) -> list[dict] | None:
+    """The rows of timeseries.csv in the steady window (strain >= strain_discarded); None if the
+    file cannot be read."""
     try:
         with open(os.path.join(run_dir, "timeseries.csv"), newline="") as f:
-            rows = [r for r in csv.DictReader(f) if float(r["strain"]) >= strain_discarded]
+            return [r for r in csv.DictReader(f) if float(r["strain"]) >= strain_discarded]
     except (OSError, KeyError, ValueError):
+        return None
+
+
+def sigma_22_std(rows: list[dict] | None) -> float:
+    """Standard deviation of sigma_22 (column sigma_yy, in P) over the rows: how tightly the servo
+    holds it (each row is an instantaneous value). NaN without two rows or the column."""
+    try:
+        x = np.array([float(r["sigma_yy"]) for r in rows or []])
+    except (KeyError, ValueError):
+        return math.nan
+    return float(x.std(ddof=1)) if len(x) > 1 else math.nan
+
+
+def steady_drift(run_dir: str, strain_discarded: float, rows: list[dict] | None = None) -> dict[str, tuple[float, float]]:
+    """drift_between_thirds of each DRIFT_COLUMNS series of timeseries.csv over the steady window
+    (strain >= strain_discarded; or the given steady_rows); NaNs where the file or a column is missing."""
+    out = {c: (math.nan, math.nan) for c in DRIFT_COLUMNS}
+    if rows is None:
+        rows = steady_rows(run_dir, strain_discarded)
+    if rows is None:
         return out
     for c in DRIFT_COLUMNS:
         try:
@@ -183,7 +207,7 @@ def results_table(runs: list[RunResult], manifest: dict, delta_max: float, warn:
         if done and want not in names:
             warn.add(f"column {want} is in no summary.json: NaN in the tables")
     cols = ["id", "point", "groups", "status", "start_from"] + param_columns(manifest) + list(META) + \
-        ["S", "S_error", "localized", "phi_profile_contrast"] + \
+        ["S", "S_error", "localized", "phi_profile_contrast", "sigma_22_std"] + \
         [f"{c}_drift{z}" for c in DRIFT_COLUMNS for z in ("", "_z")]
     for n in names:
         cols += [n, n + "_error"]
@@ -209,7 +233,9 @@ def results_table(runs: list[RunResult], manifest: dict, delta_max: float, warn:
         row["S"], row["S_error"], row["localized"] = S, dS, loc
         row["phi_profile_contrast"] = profile_contrast(r.dir) if r.summary is not None else math.nan
         discarded = s.get("strain_discarded")
-        drifts = steady_drift(r.dir, float(discarded)) if isinstance(discarded, (int, float)) else {}
+        rows_steady = steady_rows(r.dir, float(discarded)) if isinstance(discarded, (int, float)) else None
+        drifts = steady_drift(r.dir, 0.0, rows_steady) if rows_steady is not None else {}
+        row["sigma_22_std"] = sigma_22_std(rows_steady)
         for c in DRIFT_COLUMNS:
             row[f"{c}_drift"], row[f"{c}_drift_z"] = drifts.get(c, (math.nan, math.nan))
         rows.append(row)

@@ -10,7 +10,7 @@ from helpers import TempDir
 
 import numpy as np
 
-from wetgran_sweep.results import DRIFT_Z_MAX, drift_between_thirds, steady_drift
+from wetgran_sweep.results import DRIFT_Z_MAX, drift_between_thirds, sigma_22_std, steady_drift, steady_rows
 
 
 def ar1(rng, n, tau):
@@ -80,6 +80,27 @@ class SteadyDrift(TempDir):
     def test_a_run_without_time_series_gives_nan(self):
         d, z = steady_drift(self.tmp, 5.0)["phi"]
         self.assertTrue(math.isnan(d) and math.isnan(z))
+
+
+class Sigma22Scatter(TempDir):
+    """sigma_22_std: the scatter of the steady rows of sigma_22 about their mean, the transient left out."""
+
+    def test_scatter_of_the_steady_rows(self):
+        rng = np.random.default_rng(15)
+        strain = np.arange(750) * 0.02
+        s22 = 1.0 + 0.04 * rng.standard_normal(750)
+        s22[strain < 5.0] += 20.0 * np.exp(-strain[strain < 5.0] / 0.1)  # the start-up spike
+        with open(os.path.join(self.tmp, "timeseries.csv"), "w") as f:
+            f.write("strain,time,sigma_yy\n")
+            for s, v in zip(strain, s22):
+                f.write(f"{s!r},0,{v!r}\n")
+        self.assertAlmostEqual(sigma_22_std(steady_rows(self.tmp, 5.0)), 0.04, delta=0.004)
+        self.assertGreater(sigma_22_std(steady_rows(self.tmp, 0.0)), 0.4)  # with the spike kept
+
+    def test_missing_file_or_column_gives_nan(self):
+        self.assertIsNone(steady_rows(self.tmp, 5.0))
+        self.assertTrue(math.isnan(sigma_22_std(None)))
+        self.assertTrue(math.isnan(sigma_22_std([{"strain": "5", "phi": "0.5"}] * 3)))
 
 
 if __name__ == "__main__":
