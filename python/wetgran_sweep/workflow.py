@@ -147,11 +147,15 @@ def run_sweep(out: str, manifest: dict, exe: str, jobs: int, cluster: str | None
     if not dry_run:
         with open(pid_file, "w", encoding="utf-8") as f:
             f.write(f"{os.getpid()}\n")
-    child = subprocess.Popen(cmd)
+    # Snakemake and its local jobs get a process group of their own (in the same session, so the
+    # same autogroup), and a signal to `sweep run` goes to all of them: Snakemake alone would only
+    # stop scheduling and wait for the running jobs, for hours; each job's wetgran instead writes
+    # its checkpoint and stops (exit 130).
+    child = subprocess.Popen(cmd, process_group=0)
 
     def forward(signum, _frame):
         try:
-            child.send_signal(signum)
+            os.killpg(child.pid, signum)
         except ProcessLookupError:
             pass
 

@@ -9,7 +9,8 @@ half a strain unit, one shared packing; tests/python/data/tiny_sweep.toml):
   nothing;
 - a run stopped with a checkpoint (exit 130) is partial, not failed, and resumes;
 - a job that fails is retried once and reported with the tail of its log, which keeps the output
-  of both attempts.
+  of both attempts;
+- a SIGTERM to `sweep run` stops the running jobs with their checkpoints.
 """
 
 import csv
@@ -37,6 +38,18 @@ def rows_of(path):
 def read_bytes(path):
     with open(path, "rb") as f:
         return f.read()
+
+
+def kill_hard(pid):
+    """SIGKILL to a `sweep run` and everything under it, as a lost session or machine would: its own
+    process group and that of its Snakemake, which has a group of its own."""
+    children = subprocess.run(["pgrep", "-P", str(pid)], capture_output=True, text=True).stdout.split()
+    for c in children:
+        try:
+            os.killpg(os.getpgid(int(c)), signal.SIGKILL)
+        except ProcessLookupError:
+            pass
+    os.killpg(pid, signal.SIGKILL)
 
 
 def data_rows(timeseries):
@@ -132,12 +145,12 @@ class InterruptedSweep(TempDir):
                            and data_rows(os.path.join(split, "runs", i, "timeseries.csv")) > 5]
                 if done and running:
                     victim = running[0]
-                    os.killpg(proc.pid, signal.SIGKILL)
+                    kill_hard(proc.pid)
                     break
                 time.sleep(0.01)
         finally:
             if proc.poll() is None and victim is None:
-                os.killpg(proc.pid, signal.SIGKILL)
+                kill_hard(proc.pid)
             proc.wait()
         self.assertIsNotNone(victim, "never saw a finished run next to a running one (machine too fast?)")
         self.assertFalse(os.path.exists(os.path.join(split, "runs", victim, "summary.json")))
@@ -182,6 +195,43 @@ class InterruptedSweep(TempDir):
                 self.assertEqual(x[col], y[col], f"{x['id']}: {col}")
                 compared += 1
         self.assertGreater(compared, 3 * 50)
+
+    def test_a_signal_to_sweep_run_stops_every_job_with_a_checkpoint(self):
+        """SIGTERM to `sweep run` (a `kill`, a batch system) reaches the running jobs: each wetgran
+        writes its checkpoint and stops, instead of Snakemake waiting for the runs to finish
+        (here 20 strain units each); the runs are then partial, not failed."""
+        with open(os.path.join(DATA, "tiny_base.toml")) as f:
+            base = f.read().replace("strain = 0.5", "strain = 20.0")
+        self.assertIn("strain = 20.0", base)
+        with open(os.path.join(self.tmp, "tiny_base.toml"), "w") as f:
+            f.write(base)
+        sweep = os.path.join(self.tmp, "long_sweep.toml")
+        shutil.copyfile(SWEEP, sweep)
+        out = os.path.join(self.tmp, "long")
+        proc = subprocess.Popen([wetgran(), "sweep", "run", sweep, "--out", out, "-j", "2"],
+                                stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+        running = []
+        deadline = time.time() + 90
+        while time.time() < deadline and len(running) < 2 and proc.poll() is None:
+            running = [i for i in IDS if os.path.exists(os.path.join(out, "runs", i, "checkpoint.bin"))
+                       and data_rows(os.path.join(out, "runs", i, "timeseries.csv")) > 5]
+            time.sleep(0.05)
+        self.assertEqual(len(running), 2, "never saw two runs going")
+        proc.send_signal(signal.SIGTERM)
+        try:
+            proc.wait(timeout=60)
+        except subprocess.TimeoutExpired:
+            proc.kill()
+            self.fail("sweep run did not stop the running jobs on SIGTERM")
+        import json
+        for i in running:
+            with open(os.path.join(out, "logs", i + ".status.json")) as f:
+                self.assertEqual(json.load(f)["exit"], 130, i)  # checkpoint written
+            self.assertFalse(os.path.exists(os.path.join(out, "runs", i, "summary.json")), i)
+        plan = subprocess.run([wetgran(), "sweep", "plan", sweep, "--out", out], capture_output=True, text=True)
+        for i in running:
+            self.assertRegex(plan.stdout, rf"{i}\s+partial@")
+        self.assertNotIn("failed", plan.stdout)
 
     def test_failed_job_is_retried_once_and_reported(self):
         # A wetgran that fails (exit 3, like a numerical blow-up) for the Soulie run only.
