@@ -85,6 +85,25 @@ start_from = {{{{"shear.I" = 0.1}}}}
         self.assertNotEqual(a.runs[1].packing, b.runs[1].packing)
         self.assertEqual(a.runs[1].packing, sweep_from_text(text.format(v=1e-3)).runs[1].packing)
 
+    def test_unshared_packings(self):
+        """Without shared packings the source makes its own; the started run still gets a start state."""
+        s = sweep_from_text(f"""
+[sweep]
+{BASE}
+[grid]
+"shear.I" = [0.1]
+[variants.slow]
+at = {{"shear.I" = 0.05}}
+start_from = {{"shear.I" = 0.1}}
+[packings]
+shared = false
+""")
+        source, started = s.runs
+        self.assertIsNone(source.packing)
+        self.assertEqual(started.start_from, source.id)
+        self.assertEqual(list(s.packings), [started.packing])
+        self.assertEqual(s.packings[started.packing]["from_run"], source.id)
+
     def test_same_parameters_from_a_packing_and_from_a_run_are_two_runs(self):
         s = sweep_from_text(f"""
 [sweep]
