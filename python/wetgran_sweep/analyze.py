@@ -237,9 +237,10 @@ def make_report(manifest, sweep_dir, runs, results, pts, fams, locus, mc, eff, f
              + (", ".join(f"{i} ({c} {d:+.3g}, {z:+.1f} errors)" for i, c, d, z in moving) if moving else "none")
              + ". Their means are of a flow still changing, and their error bars too small.")
     loose = [(r["id"], r["sigma_22_std"]) for r in results if r["sigma_22_std"] > SIGMA_22_STD_MAX]
+    measured = sum(1 for r in results if r["sigma_22_std"] == r["sigma_22_std"])  # not NaN
     L.append(f"**Servo**: runs whose sigma_22 scatters by more than {SIGMA_22_STD_MAX:g} P about its mean in the "
              "steady window (standard deviation of the rows, `sigma_22_std` in results.csv; MODEL.md asks for a "
-             "few %): " + (f"{len(loose)} of {len(results)}, " + ", ".join(f"{i} ({v:.3g})" for i, v in loose)
+             "few %): " + (f"{len(loose)} of {measured}, " + ", ".join(f"{i} ({v:.3g})" for i, v in loose)
                            if loose else "none") + ".")
     if warn.messages:
         L.append("")

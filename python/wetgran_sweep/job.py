@@ -17,6 +17,7 @@ from __future__ import annotations
 
 import json
 import os
+import re
 import shutil
 import signal
 import subprocess
@@ -37,8 +38,8 @@ def _run_forwarding(cmd: list[str]) -> int:
 
     def forward(signum, _frame):
         forwarded.append(signum)
-        try:
-            child.send_signal(signum)
+        try:  # wetgran checkpoints on SIGTERM and SIGINT; a hang-up is a SIGTERM to it
+            child.send_signal(signal.SIGTERM if signum == signal.SIGHUP else signum)
         except ProcessLookupError:
             pass
 
@@ -141,7 +142,35 @@ def _compare_summaries(kept_dir: str, again_dir: str):
             print(f"{k}: {again[k]:.6g} done again, {kept[k]:.6g} kept ({same})", flush=True)
 
 
-def _source_state(pid: str, job: dict, exe: str) -> tuple[int, str]:
+def _summary_steps(run_dir: str):
+    try:
+        with open(os.path.join(run_dir, "summary.json"), encoding="utf-8") as f:
+            return json.load(f).get("steps")
+    except (OSError, json.JSONDecodeError):
+        return None
+
+
+def _packing_from(exe: str, state: str, file: str) -> int:
+    """`wetgran packing --from state`, refused (exit 1, nothing written) when the checkpoint is not
+    the run's last state (steps of summary.json): a checkpoint of an earlier attempt, kept or
+    copied beside a summary written later."""
+    cmd = [exe, "packing", "--from", state, "--out", file, "--force"]
+    print("+ " + " ".join(cmd), flush=True)
+    p = subprocess.run(cmd, capture_output=True, text=True)
+    sys.stdout.write(p.stdout)
+    sys.stderr.write(p.stderr)
+    sys.stdout.flush()
+    m = re.search(r"shear step (\d+)", p.stdout)
+    want = _summary_steps(state)
+    if p.returncode == 0 and m and isinstance(want, int) and int(m.group(1)) != want:
+        print(f"{state}/checkpoint.bin is at shear step {m.group(1)}, the run ended at step {want}: "
+              "not its last state", file=sys.stderr, flush=True)
+        os.remove(file)
+        return 1
+    return p.returncode
+
+
+def _source_state(pid: str, job: dict, exe: str, trust_checkpoint: bool = True) -> tuple[int, str]:
     """(exit code, directory whose checkpoint.bin is the source's last state)."""
     source = os.path.join("runs", job["from_run"])
     explicit = params_from_json(job["source"]["explicit"])
@@ -153,17 +182,22 @@ def _source_state(pid: str, job: dict, exe: str) -> tuple[int, str]:
         print(f"{source} holds a run of other parameters ({why}); run the sweep so that it is redone",
               file=sys.stderr, flush=True)
         return 1, source
-    if os.path.exists(os.path.join(source, "checkpoint.bin")):
+    if trust_checkpoint and os.path.exists(os.path.join(source, "checkpoint.bin")):
         return 0, source
     scratch = os.path.join("packings", f".scratch-{pid}")
-    print(f"{source} has no checkpoint.bin (a kept sweep directory drops those of finished runs): "
-          f"running it again in {scratch} for its last state", flush=True)
+    why = ("its checkpoint.bin is not its last state" if trust_checkpoint is False else
+           "has no checkpoint.bin (a kept sweep directory drops those of finished runs)")
+    print(f"{source} {why}: running it again in {scratch} for its last state", flush=True)
     if os.path.exists(os.path.join(scratch, "summary.json")) and config_mismatch(scratch, explicit) is None:
         code = 0
-    elif os.path.exists(os.path.join(scratch, "checkpoint.bin")) and config_mismatch(scratch, explicit) is None:
-        code = _run_forwarding([exe, "run", "--resume", scratch])
     else:
-        code = _run_forwarding(_start_command(exe, job["base"], job["source"]["set"], scratch))
+        code = 1
+        if os.path.exists(os.path.join(scratch, "checkpoint.bin")) and config_mismatch(scratch, explicit) is None:
+            code = _run_forwarding([exe, "run", "--resume", scratch])
+            if code == 1:  # refused (another engine revision): the scratch run is disposable
+                print(f"{scratch}: resume refused; starting it again", flush=True)
+        if code == 1:
+            code = _run_forwarding(_start_command(exe, job["base"], job["source"]["set"], scratch))
     if code == 0:
         _compare_summaries(source, scratch)
     return code, scratch
@@ -173,7 +207,11 @@ def _start_packing_job(pid: str, job: dict, started: float) -> int:
     exe = wetgran_executable()
     code, state = _source_state(pid, job, exe)
     if code == 0:
-        code = _run_forwarding([exe, "packing", "--from", state, "--out", job["file"], "--force"])
+        code = _packing_from(exe, state, job["file"])
+        if code == 1 and not state.startswith("packings"):  # a stale checkpoint: run the source again
+            code, state = _source_state(pid, job, exe, trust_checkpoint=False)
+            if code == 0:
+                code = _packing_from(exe, state, job["file"])
     if code == 0 and state.startswith("packings"):
         shutil.rmtree(state, ignore_errors=True)
     _record("packing-" + pid, code, started)

@@ -79,6 +79,8 @@ def config_mismatch(run_dir: str, params: dict) -> str | None:
     except (OSError, tomllib.TOMLDecodeError) as e:
         return f"no readable config.toml ({e})"
     for key, want in params.items():
+        if key == "packing.file" and not want:
+            continue  # "" in a base config: no packing of its own; the sweep's shared one is used
         section, name = key.split(".")
         if section not in doc or name not in doc[section]:
             return f"{key} missing from config.toml"

@@ -14,6 +14,7 @@ import shutil
 import signal
 import subprocess
 import sys
+import time
 
 from .errors import SweepError
 from .plan import job_failed, read_summary
@@ -129,6 +130,21 @@ def tail(path: str, n: int = 6) -> str:
     return "\n".join("    " + l for l in lines[-n:])
 
 
+def _wait_for_group(pgid: int, timeout: float = 120.0):
+    """Snakemake may exit before its jobs do (it gives up on a job whose shell was signalled):
+    wait until the jobs' wetgran have written their checkpoints and status, so that the report
+    below is right and a `sweep run` started next does not meet them still running."""
+    deadline = time.monotonic() + timeout
+    while time.monotonic() < deadline:
+        try:
+            os.killpg(pgid, 0)
+        except ProcessLookupError:
+            return
+        except PermissionError:
+            return
+        time.sleep(0.1)
+
+
 def run_sweep(out: str, manifest: dict, exe: str, jobs: int, cluster: str | None, account: str | None,
               partition: str | None, retries: int, keep_going: bool, dry_run: bool, extra: list[str],
               mem_mb: int = 2000, threads: int = 1, restart_refused: bool = False) -> int:
@@ -150,18 +166,28 @@ def run_sweep(out: str, manifest: dict, exe: str, jobs: int, cluster: str | None
     # Snakemake and its local jobs get a process group of their own (in the same session, so the
     # same autogroup), and a signal to `sweep run` goes to all of them: Snakemake alone would only
     # stop scheduling and wait for the running jobs, for hours; each job's wetgran instead writes
-    # its checkpoint and stops (exit 130).
-    child = subprocess.Popen(cmd, process_group=0)
+    # its checkpoint and stops (exit 130). wetgran checkpoints on SIGTERM and SIGINT, not SIGHUP
+    # (a closed terminal), which is passed on as SIGTERM. The handlers are in place before
+    # Snakemake starts, so that no signal finds it running alone.
+    group: list[int] = []
+    caught: list[int] = []
 
     def forward(signum, _frame):
-        try:
-            os.killpg(child.pid, signum)
-        except ProcessLookupError:
-            pass
+        caught.append(signum)
+        if group:
+            try:
+                os.killpg(group[0], signal.SIGTERM if signum == signal.SIGHUP else signum)
+            except ProcessLookupError:
+                pass
 
     old = {s: signal.signal(s, forward) for s in (signal.SIGTERM, signal.SIGINT, signal.SIGHUP)}
     try:
+        child = subprocess.Popen(cmd, process_group=0)
+        group.append(child.pid)
+        if caught:
+            forward(caught[0], None)
         code = child.wait()
+        _wait_for_group(child.pid)
     finally:
         for s, h in old.items():
             signal.signal(s, h)

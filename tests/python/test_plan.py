@@ -9,6 +9,7 @@ import unittest
 
 from helpers import DATA, REPO, TempDir, make_synthetic_sweep, schema, sweep_from_text, wetgran
 
+from wetgran_sweep.manifest import config_mismatch
 from wetgran_sweep.plan import DEFAULT_SPEED, choose_speed, contact_duration, plan_rows, shear_steps, time_step
 
 
@@ -79,6 +80,24 @@ class ReproductionPlan(unittest.TestCase):
         r = next(r for r in plan["runs"] if r["id"] == "Pstar1_I0.01_s1")
         self.assertAlmostEqual(r["core_hours"],
                                4000 * 15 / (0.01 * 0.0005085672038730928) / DEFAULT_SPEED / 3600, places=6)
+
+
+class ConfigMismatch(TempDir):
+    """config_mismatch compares what the sweep decides with a run directory's config.toml."""
+
+    def write_config(self, packing_file):
+        with open(os.path.join(self.tmp, "config.toml"), "w") as f:
+            f.write(f'[system]\nN = 128\n[packing]\nfile = "{packing_file}"\n')
+
+    def test_packing_file(self):
+        self.write_config("packings/N128_seed5_x.bin")
+        self.assertIsNone(config_mismatch(self.tmp, {"system.N": 128}))
+        # a base config's empty packing.file means "no file of its own": the shared one is fine
+        self.assertIsNone(config_mismatch(self.tmp, {"system.N": 128, "packing.file": ""}))
+        # a start state (start_from) is compared
+        self.assertIsNone(config_mismatch(self.tmp, {"packing.file": "packings/N128_seed5_x.bin"}))
+        self.assertIn("packing.file", config_mismatch(self.tmp, {"packing.file": "packings/from_y.bin"}))
+        self.assertIn("system.N", config_mismatch(self.tmp, {"system.N": 256}))
 
 
 if __name__ == "__main__":

@@ -188,8 +188,27 @@ class EndToEnd(TempDir):
         starts = {r["id"]: r["start_from"] for r in rows_of(os.path.join(out, "analysis", "results.csv"))}
         self.assertEqual(starts, {SOURCE: "", STARTED: SOURCE})
 
+        self.check_stale_source_checkpoint_is_not_used(out, packing)
         self.check_kept_directory_runs_the_source_again(out, packing)
         self.check_changed_source_starts_the_run_again(out)
+
+    def check_stale_source_checkpoint_is_not_used(self, out, packing):
+        """A checkpoint beside the source's summary that is not its last state (here another run's)
+        is refused, and the source is run again for the start state."""
+        stale = os.path.join(self.tmp, "stale")
+        shutil.copytree(out, stale, ignore=shutil.ignore_patterns(".snakemake", ".sweep-run.pid"))
+        name = os.path.basename(packing)
+        shutil.copyfile(os.path.join(stale, "runs", STARTED, "checkpoint.bin"),
+                        os.path.join(stale, "runs", SOURCE, "checkpoint.bin"))
+        os.remove(os.path.join(stale, "packings", name))
+        shutil.rmtree(os.path.join(stale, "runs", STARTED))
+        p = self.sweep("run", stale)
+        self.assertEqual(p.returncode, 0, p.stderr[-3000:])
+        log = read_text(os.path.join(stale, "logs", f"packing-{name[:-4]}.log"))
+        self.assertIn("not its last state", log)
+        self.assertIn("running it again", log)
+        with open(packing, "rb") as a, open(os.path.join(stale, "packings", name), "rb") as b:
+            self.assertEqual(a.read(), b.read())
 
     def check_kept_directory_runs_the_source_again(self, out, packing):
         """Kept as results (no checkpoints, no Snakemake state), the start state and the started
