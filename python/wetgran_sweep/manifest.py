@@ -138,7 +138,15 @@ def write_sweep_dir(sweep: Sweep, out: str, speed: float, max_runtime: float | N
         _write_if_changed(path, json.dumps(job, indent=1) + "\n")
         if os.path.exists(os.path.join(out, packing_file(pid))):
             _date_before(path, os.path.join(out, packing_file(pid)))
-        steps = shear_steps(run.params) if "from_run" in info else packing_steps(run.params)
+        if "from_run" in info:
+            # A start state costs seconds from the source's last checkpoint; the source's whole run
+            # only when it finished without one (a kept sweep directory) and must be run again.
+            source_dir = os.path.join(out, "runs", run.id)
+            again = os.path.exists(os.path.join(source_dir, "summary.json")) and \
+                not os.path.exists(os.path.join(source_dir, "checkpoint.bin"))
+            steps = shear_steps(run.params) if again else 0.0
+        else:
+            steps = packing_steps(run.params)
         core_h = run.params["system.N"] * steps / speed / 3600.0
         packings[pid] = {"file": packing_file(pid), "run": run.id, "N": info["N"], "seed": info["seed"],
                          "runtime_min": runtime_minutes(core_h, max_runtime)}

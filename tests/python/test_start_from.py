@@ -11,6 +11,7 @@
 
 import csv
 import glob
+import json
 import os
 import shutil
 import subprocess
@@ -225,12 +226,18 @@ class EndToEnd(TempDir):
                 t = now if os.path.basename(root) == "jobs" else now - 100.0
                 os.utime(os.path.join(root, f), (t, t))
         source_summary = os.path.join(kept, "runs", SOURCE, "summary.json")
+        with open(os.path.join(out, "sweep.json")) as f:  # the batch time of the start state's job
+            fresh = json.load(f)["packings"][name[:-4]]["runtime_min"]
         plan = self.sweep("plan", kept)
         self.assertEqual(plan.returncode, 0, plan.stderr)
         self.assertIn(f"{SOURCE} run again (its checkpoint was dropped)", plan.stdout)
         p = self.sweep("run", kept)
         self.assertEqual(p.returncode, 0, p.stderr[-3000:])
         self.assertLess(os.path.getmtime(source_summary), now - 50.0)  # the kept run is not redone
+        with open(os.path.join(kept, "sweep.json")) as f:
+            again = json.load(f)["packings"][name[:-4]]["runtime_min"]
+        self.assertEqual(fresh, 30)  # from the checkpoint: the minimum
+        self.assertGreater(again, fresh)  # the source's whole run
         log = read_text(os.path.join(kept, "logs", f"packing-{name[:-4]}.log"))
         self.assertIn("running it again", log)
         self.assertIn("mu: ", log)
