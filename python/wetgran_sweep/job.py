@@ -25,6 +25,7 @@ import sys
 import time
 
 from .manifest import config_mismatch, params_from_json
+from .plan import read_summary
 from .schema import wetgran_executable
 
 EXIT_MEANING = {0: "done", 1: "bad input", 3: "numerical blow-up (see the log)",
@@ -129,25 +130,13 @@ def _compare_summaries(kept_dir: str, again_dir: str):
     build; another build (or -march) differs in the last bits, which grow into another trajectory
     of the same flow."""
     def means(d):
-        try:
-            with open(os.path.join(d, "summary.json"), encoding="utf-8") as f:
-                s = json.load(f)
-        except (OSError, json.JSONDecodeError):
-            return {}
+        s = read_summary(os.path.join(d, "summary.json")) or {}
         return {k: s[k]["mean"] for k in COMPARED if isinstance(s.get(k), dict)}
     kept, again = means(kept_dir), means(again_dir)
     for k in COMPARED:
         if k in kept and k in again:
             same = "identical" if kept[k] == again[k] else f"differs by {again[k] - kept[k]:+.3g}"
             print(f"{k}: {again[k]:.6g} done again, {kept[k]:.6g} kept ({same})", flush=True)
-
-
-def _summary_steps(run_dir: str):
-    try:
-        with open(os.path.join(run_dir, "summary.json"), encoding="utf-8") as f:
-            return json.load(f).get("steps")
-    except (OSError, json.JSONDecodeError):
-        return None
 
 
 def _packing_from(exe: str, state: str, file: str) -> int:
@@ -161,7 +150,7 @@ def _packing_from(exe: str, state: str, file: str) -> int:
     sys.stderr.write(p.stderr)
     sys.stdout.flush()
     m = re.search(r"shear step (\d+)", p.stdout)
-    want = _summary_steps(state)
+    want = (read_summary(os.path.join(state, "summary.json")) or {}).get("steps")
     if p.returncode == 0 and m and isinstance(want, int) and int(m.group(1)) != want:
         print(f"{state}/checkpoint.bin is at shear step {m.group(1)}, the run ended at step {want}: "
               "not its last state", file=sys.stderr, flush=True)

@@ -21,7 +21,7 @@ import math
 import os
 import shutil
 
-from .plan import packing_steps, runtime_minutes, shear_steps
+from .plan import packing_steps, runtime_minutes, shear_steps, source_runs_again
 from .spec import Sweep, packing_file, same_value
 
 FORMAT = 1
@@ -141,10 +141,7 @@ def write_sweep_dir(sweep: Sweep, out: str, speed: float, max_runtime: float | N
         if "from_run" in info:
             # A start state costs seconds from the source's last checkpoint; the source's whole run
             # only when it finished without one (a kept sweep directory) and must be run again.
-            source_dir = os.path.join(out, "runs", run.id)
-            again = os.path.exists(os.path.join(source_dir, "summary.json")) and \
-                not os.path.exists(os.path.join(source_dir, "checkpoint.bin"))
-            steps = shear_steps(run.params) if again else 0.0
+            steps = shear_steps(run.params) if source_runs_again(os.path.join(out, "runs", run.id)) else 0.0
         else:
             steps = packing_steps(run.params)
         core_h = run.params["system.N"] * steps / speed / 3600.0

@@ -77,6 +77,13 @@ def read_summary(path: str) -> dict | None:
         return None
 
 
+def source_runs_again(run_dir: str) -> bool:
+    """A start state's source finished without its checkpoint (a kept sweep directory): its job
+    must run the source again (job.py), at the cost of the whole run."""
+    return os.path.exists(os.path.join(run_dir, "summary.json")) and \
+        not os.path.exists(os.path.join(run_dir, "checkpoint.bin"))
+
+
 def last_strain(timeseries: str) -> float:
     """The strain of the last complete row of timeseries.csv (0 when absent or empty)."""
     try:
@@ -184,8 +191,7 @@ def packing_rows(sweep: Sweep, out: str, speed: float) -> list[dict]:
             source = sweep.run(row["from_run"])
             p = source.params
             d = run_dir(out, source)
-            again = not exists and os.path.exists(os.path.join(d, "summary.json")) and \
-                not os.path.exists(os.path.join(d, "checkpoint.bin"))
+            again = not exists and source_runs_again(d)
             steps = shear_steps(p) if again else 0.0
             row["source_again"] = again
         else:
