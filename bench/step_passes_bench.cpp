@@ -63,17 +63,22 @@ void BM_PassSumV2Squared(benchmark::State& state) {
 }
 BENCHMARK(BM_PassSumV2Squared)->Arg(1)->Arg(2)->UseRealTime();
 
-void BM_PassKickSummingV2Squared(benchmark::State& state) {
+// The kick and the v_2^2 sum of a step on several threads: two loops in one region, each
+// thread on its block (Simulation::step_on_threads).
+void BM_PassKickThenSumV2Squared(benchmark::State& state) {
   Configuration c = moving_grains();
   double h = 0.5 * dt;
   for (auto _ : state) {
-    const double sum = kick_summing_v2_squared(c.grains, h, threads_of(state));
+    const double sum = sum_over_blocks(c.grains.size(), threads_of(state), [&](std::size_t a0, std::size_t a1) {
+      kick_block(c.grains, h, a0, a1);
+      return sum_v2_squared(c.grains, a0, a1);
+    });
     h = -h;
     benchmark::DoNotOptimize(sum);
   }
   items(state, c);
 }
-BENCHMARK(BM_PassKickSummingV2Squared)->Arg(1)->Arg(2)->UseRealTime();
+BENCHMARK(BM_PassKickThenSumV2Squared)->Arg(1)->Arg(2)->UseRealTime();
 
 // Drift forward and back: the grains stay in place (wraps included, where a grain is at a face).
 void BM_PassDrift(benchmark::State& state) {

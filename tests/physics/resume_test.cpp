@@ -1,4 +1,6 @@
-// A checkpointed and resumed simulation continues bit for bit like an uninterrupted one.
+// A checkpointed and resumed simulation continues bit for bit like an uninterrupted one, on 1
+// thread and on 2 (whose step cuts the grains into blocks by the pair list, which the checkpoint
+// holds, and sums the servo's v_2^2 over them).
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -11,11 +13,15 @@ using namespace wetgran;
 using wetgran::testing::small_packing;
 using wetgran::testing::small_parameters;
 
-TEST(Resume, CheckpointedRunContinuesBitwise) {
+namespace {
+
+void resume_continues_bitwise(int threads) {
   SimulationParameters p = small_parameters(250, 1.0, 0.3);
   const Packing& packing = small_packing(250);
-  Simulation straight(p, packing.grains, packing.cell);
-  Simulation first(p, packing.grains, packing.cell);
+  SimulationOptions options;
+  options.threads = threads;
+  Simulation straight(p, packing.grains, packing.cell, options);
+  Simulation first(p, packing.grains, packing.cell, options);
   for (int s = 0; s < 1500; ++s) {
     straight.step();
     first.step();
@@ -24,7 +30,7 @@ TEST(Resume, CheckpointedRunContinuesBitwise) {
   save_checkpoint(file, Checkpoint{"config", first.state(), {}, {"a"}, {1.0}, {}});
   Checkpoint c = load_checkpoint(file);
   std::filesystem::remove(file);
-  Simulation resumed(p, std::move(c.state));
+  Simulation resumed(p, std::move(c.state), options);
   for (int s = 0; s < 1500; ++s) {
     straight.step();
     resumed.step();
@@ -40,3 +46,8 @@ TEST(Resume, CheckpointedRunContinuesBitwise) {
   EXPECT_EQ(straight.cell().image_offset(), resumed.cell().image_offset());
   EXPECT_EQ(straight.pairs().tangential_force, resumed.pairs().tangential_force);
 }
+
+}  // namespace
+
+TEST(Resume, CheckpointedRunContinuesBitwise) { resume_continues_bitwise(1); }
+TEST(Resume, CheckpointedRunOnTwoThreadsContinuesBitwise) { resume_continues_bitwise(2); }

@@ -1,5 +1,7 @@
 #include "wetgran/engine/simulation.hpp"
 
+#include <omp.h>
+
 #include <chrono>
 #include <cmath>
 #include <cstring>
@@ -26,6 +28,28 @@ StressServo make_servo(const SimulationParameters& p, const LeesEdwardsCell& cel
   const double damping =
       p.shear.I > 0.0 ? p.barostat.damping * cell.L1() * cell.L3() / (p.shear.I * cell.L2()) : 0.0;
   return StressServo(mass, damping, 1.0);
+}
+
+/// sigma_22 as the servo sees it (MODEL.md 4, in P): virial and kinetic part, sum_a m v_2^2 (the
+/// mean flow is along 1, so v_2 is all fluctuation).
+double servo_sigma_22(double virial_22, double v2_squared, double volume) {
+  return (virial_22 + Particles::mass * v2_squared) / volume;
+}
+
+/// The cell's part of a step's opening half: the servo's half kick under sigma_22, then L2 and the
+/// image offset over dt. Returns y_scale = L2_new / L2_old (1, the offset alone, without servo).
+double open_cell_step(StressServo& servo, LeesEdwardsCell& cell, bool servo_on, double sigma_22, double dt) {
+  if (!servo_on) {
+    cell.advance(dt);
+    return 1.0;
+  }
+  servo.kick(sigma_22, cell.L1() * cell.L3(), 0.5 * dt);
+  const double L2_new = cell.L2() + servo.rate() * dt;
+  const double y_scale = L2_new / cell.L2();
+  cell.advance(0.5 * dt);  // image offset advances at gammadot L2 at mid-step
+  cell.set_L2(L2_new);
+  cell.advance(0.5 * dt);
+  return y_scale;
 }
 
 }  // namespace
@@ -92,30 +116,18 @@ SimulationState Simulation::state() const {
 }
 
 double Simulation::measured_sigma_22() const {
-  // The mean flow is along 1, so v_2 is all fluctuation.
   const Vec3* v = grains_.velocity.data();
   const double kinetic = sum_over_grains(grains_.size(), options_.threads, [v](std::size_t a) { return v[a].y * v[a].y; });
-  return (virial_[1][1] + Particles::mass * kinetic) / cell_.volume();
+  return servo_sigma_22(virial_[1][1], kinetic, cell_.volume());
 }
 
-void Simulation::kick_grains_and_servo(double half, double area) {
-  if (!options_.servo) {
-    kick(grains_, half, options_.threads);
-  } else if (options_.threads <= 1) {  // two loops: the kick alone vectorises
-    kick(grains_, half, options_.threads);
-    servo_.kick(measured_sigma_22(), area, half);
-  } else {  // one parallel region instead of two; the same sums as measured_sigma_22
-    const double v2_squared = kick_summing_v2_squared(grains_, half, options_.threads);
-    servo_.kick((virial_[1][1] + Particles::mass * v2_squared) / cell_.volume(), area, half);
-  }
-}
-
-void Simulation::compute_forces(ForceParts parts) {
+template <class BlockWork>
+void Simulation::compute_forces(ForceParts parts, const BlockWork& block_work) {
   PairLoopInput in{model_.contact, model_.bridge_rule, dt_, time(),
                    options_.servo ? servo_.rate() / cell_.L2() : 0.0, parts == ForceParts::record};
   PairLoopResult result;
   std::visit(
-      [&](const auto& law) { pair_loop_.run(in, law, cell_, grains_, pairs_, events_, result); },
+      [&](const auto& law) { pair_loop_.run(in, law, cell_, grains_, pairs_, events_, result, block_work); },
       model_.capillary);
   std::memcpy(virial_, result.virial, sizeof virial_);
   largest_deflection_ = result.largest_deflection;
@@ -150,43 +162,94 @@ void Simulation::rebuild_neighbors(double time) {
 }
 
 void Simulation::step(ForceParts parts) {
+  if (options_.threads > 1) return step_on_threads(parts);
   using clock = std::chrono::steady_clock;
   const auto t0 = clock::now();
   const double half = 0.5 * dt_;
-  const double area = cell_.L1() * cell_.L3();
-  kick_grains_and_servo(half, area);
-  double y_scale = 1.0;
-  if (options_.servo) {
-    const double L2_new = cell_.L2() + servo_.rate() * dt_;
-    y_scale = L2_new / cell_.L2();
-    cell_.advance(0.5 * dt_);  // image offset advances at gammadot L2 at mid-step
-    cell_.set_L2(L2_new);
-    cell_.advance(0.5 * dt_);
-  } else {
-    cell_.advance(dt_);
-  }
-  double largest_step = 0.0;
-  auto t1 = t0;
-  if (options_.threads <= 1) {  // two loops: the drift alone vectorises
-    drift(grains_, cell_, dt_, y_scale);
-    t1 = clock::now();
-    largest_step = verlet_.track(grains_, cell_, dt_);
-  } else {  // one parallel region instead of two, the same bits (timed as integration)
-    largest_step = verlet_.track(grains_, cell_, dt_, options_.threads, Drift(grains_, cell_, dt_, y_scale));
-    t1 = clock::now();
-  }
+  kick(grains_, half);
+  const double y_scale = open_cell_step(servo_, cell_, options_.servo, options_.servo ? measured_sigma_22() : 0.0, dt_);
+  drift(grains_, cell_, dt_, y_scale);  // two loops: the drift alone vectorises
+  const auto t1 = clock::now();
+  const double largest_step = verlet_.track(grains_, cell_, dt_);
   ++steps_;
   if (verlet_.needs_rebuild(cell_, time())) rebuild_neighbors(time());
   const auto t2 = clock::now();
   compute_forces(parts);
   const auto t3 = clock::now();
   check_health(largest_step);
-  kick_grains_and_servo(half, area);
+  kick(grains_, half);
+  if (options_.servo) servo_.kick(measured_sigma_22(), cell_.L1() * cell_.L3(), half);
   const auto t4 = clock::now();
   const auto seconds = [](auto d) { return std::chrono::duration<double>(d).count(); };
   timers_.integrate += seconds(t1 - t0) + seconds(t4 - t3);
   timers_.neighbor += seconds(t2 - t1);
   timers_.pairs += seconds(t3 - t2);
+}
+
+// The same step in two parallel regions, each thread on its block of grains of the pair loop
+// (pair_block_begin): (1) kick, v_2^2 sum, servo and cell, drift and tracking; (2) the pair loop,
+// then the closing kick and its v_2^2 sum. A region costs ~2x a barrier here, and a kick on the
+// core whose pair loop wrote the forces reads them from its own cache (docs/performance.md).
+// Every thread finds the servo's and the cell's move itself from the block sums, added in block
+// order: one barrier, and the same bits as thread 0's, which the members take after the region.
+void Simulation::step_on_threads(ForceParts parts) {
+  using clock = std::chrono::steady_clock;
+  const auto t0 = clock::now();
+  const int T = options_.threads;
+  const double half = 0.5 * dt_;
+  const std::size_t n = grains_.size();
+  block_sums_.assign(static_cast<std::size_t>(T), 0.0);
+  const auto total = [this] {
+    double sum = 0.0;
+    for (double b : block_sums_) sum += b;
+    return sum;
+  };
+  verlet_.start_tracking(T);
+  StressServo servo_after = servo_;
+  LeesEdwardsCell cell_after = cell_;
+#pragma omp parallel num_threads(T)
+  {
+    const auto t = static_cast<std::size_t>(omp_get_thread_num()), team = static_cast<std::size_t>(omp_get_num_threads());
+    const std::size_t a0 = pair_block_begin(pairs_, n, t, team), a1 = pair_block_begin(pairs_, n, t + 1, team);
+    kick_block(grains_, half, a0, a1);
+    double sigma_22 = 0.0;
+    if (options_.servo) {
+      block_sums_[t] = sum_v2_squared(grains_, a0, a1);
+#pragma omp barrier
+      sigma_22 = servo_sigma_22(virial_[1][1], total(), cell_.volume());
+    }
+    StressServo servo = servo_;
+    LeesEdwardsCell cell = cell_;
+    const double y_scale = open_cell_step(servo, cell, options_.servo, sigma_22, dt_);
+    verlet_.track_block(grains_, cell, dt_, a0, a1, t, Drift(grains_, cell, dt_, y_scale));
+    if (t == 0) {
+      servo_after = servo;
+      cell_after = cell;
+    }
+  }
+  servo_ = servo_after;
+  cell_ = cell_after;
+  const double largest_step = verlet_.finish_tracking();
+  const auto t1 = clock::now();
+  ++steps_;
+  if (verlet_.needs_rebuild(cell_, time())) rebuild_neighbors(time());
+  const auto t2 = clock::now();
+  block_sums_.assign(static_cast<std::size_t>(T), 0.0);
+  double closing_kick_seconds = 0.0;  // thread 0's, counted as integration
+  compute_forces(parts, [&](std::size_t a0, std::size_t a1, std::size_t t) {
+    const auto start = clock::now();
+    kick_block(grains_, half, a0, a1);
+    if (options_.servo) block_sums_[t] = sum_v2_squared(grains_, a0, a1);
+    if (t == 0) closing_kick_seconds = std::chrono::duration<double>(clock::now() - start).count();
+  });
+  const auto t3 = clock::now();
+  check_health(largest_step);
+  if (options_.servo) servo_.kick(servo_sigma_22(virial_[1][1], total(), cell_.volume()), cell_.L1() * cell_.L3(), half);
+  const auto t4 = clock::now();
+  const auto seconds = [](auto d) { return std::chrono::duration<double>(d).count(); };
+  timers_.integrate += seconds(t1 - t0) + closing_kick_seconds + seconds(t4 - t3);
+  timers_.neighbor += seconds(t2 - t1);
+  timers_.pairs += seconds(t3 - t2) - closing_kick_seconds;
 }
 
 }  // namespace wetgran

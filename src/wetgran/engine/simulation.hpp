@@ -1,8 +1,9 @@
 #pragma once
 // One simulation of steady simple shear in the stress-controlled Lees-Edwards cell. A step is:
 // kick (grains and servo), drift (grains, L2, image offset), neighbour list if needed, pair forces,
-// kick. The engine knows nothing of output; observers read its state through the const accessors.
+// kick (grains and servo). The engine knows nothing of output; observers read its state through the const accessors.
 #include <cstddef>
+#include <vector>
 
 #include "wetgran/cell/lees_edwards_cell.hpp"
 #include "wetgran/cell/stress_servo.hpp"
@@ -93,9 +94,11 @@ class Simulation {
   [[nodiscard]] const StepTimers& timers() const { return timers_; }
 
  private:
-  void compute_forces(ForceParts parts = ForceParts::record);
-  /// Half kick of the grains, then of the servo with the sigma_22 it sees.
-  void kick_grains_and_servo(double half, double area);
+  /// The pair loop; then block_work(a0, a1, t) per thread on its block (ThreadedPairLoop::run).
+  template <class BlockWork = NoBlockWork>
+  void compute_forces(ForceParts parts = ForceParts::record, const BlockWork& block_work = {});
+  /// step() on options_.threads > 1 threads, in two parallel regions.
+  void step_on_threads(ForceParts parts);
   /// Renumbers the grains (options_.spatial_sort) and rebuilds the Verlet list.
   void rebuild_neighbors(double time);
   void check_health(double largest_step) const;
@@ -117,6 +120,7 @@ class Simulation {
   std::size_t deepest_pair_ = 0;
   bool force_parts_current_ = true;
   StepTimers timers_;
+  std::vector<double> block_sums_;  ///< per thread, sum of v_2^2 over its block (step_on_threads)
 };
 
 /// Throws std::logic_error naming `reader` unless the pair store holds the force parts of the

@@ -7,35 +7,33 @@
 
 namespace wetgran {
 
-// Kick and drift are independent per grain: any thread count gives the same bits.
-inline void kick(Particles& grains, double half_dt, int threads = 1) {
+/// Half kick of grains [a0, a1): a thread's block inside a parallel region, or all of them.
+inline void kick_block(Particles& grains, double half_dt, std::size_t a0, std::size_t a1) {
   const double cv = half_dt / Particles::mass;
   const double cw = half_dt / Particles::moment_of_inertia;
   Vec3* v = grains.velocity.data();
   Vec3* w = grains.spin.data();
   const Vec3* f = grains.force.data();
   const Vec3* t = grains.torque.data();
-  for_each_grain(grains.size(), threads, [=](std::size_t a) {
+  for (std::size_t a = a0; a < a1; ++a) {
     v[a] += cv * f[a];
     w[a] += cw * t[a];
-  });
+  }
 }
 
-/// kick, also returning sum_a v_2^2 after it (the kinetic part of sigma_22 for the servo): one
-/// pass over the grains. On several threads that saves a parallel region per half step; the sum
-/// is that of sum_over_grains (block sums in block order), so the bits are those of kick then sum.
-inline double kick_summing_v2_squared(Particles& grains, double half_dt, int threads) {
-  const double cv = half_dt / Particles::mass;
-  const double cw = half_dt / Particles::moment_of_inertia;
-  Vec3* v = grains.velocity.data();
-  Vec3* w = grains.spin.data();
-  const Vec3* f = grains.force.data();
-  const Vec3* t = grains.torque.data();
-  return sum_over_grains(grains.size(), threads, [=](std::size_t a) {
-    v[a] += cv * f[a];
-    w[a] += cw * t[a];
-    return v[a].y * v[a].y;
-  });
+/// sum of v_2^2 over grains [a0, a1): the kinetic part of sigma_22 for the servo. A loop of its
+/// own: fused into the kick's, neither vectorises.
+inline double sum_v2_squared(const Particles& grains, std::size_t a0, std::size_t a1) {
+  const Vec3* v = grains.velocity.data();
+  double sum = 0.0;
+  for (std::size_t a = a0; a < a1; ++a) sum += v[a].y * v[a].y;
+  return sum;
+}
+
+// Kick and drift are independent per grain: any thread count gives the same bits.
+inline void kick(Particles& grains, double half_dt, int threads = 1) {
+  for_each_block(grains.size(), threads,
+                 [&](std::size_t a0, std::size_t a1) { kick_block(grains, half_dt, a0, a1); });
 }
 
 /// x += v dt, then the affine rescaling of the 2-coordinates by the servo (y *= L2_new / L2_old)
@@ -49,7 +47,7 @@ inline double kick_summing_v2_squared(Particles& grains, double half_dt, int thr
 /// I ~ 0.5 (a dilute, fast-sheared layer pinned at x_2 = 0, docs/reproduction.md).
 ///
 /// Drift is the per-grain step, so that another per-grain pass can share its loop (the
-/// displacement tracking does on several threads: one parallel region instead of two).
+/// displacement tracking does on several threads: one loop instead of two).
 struct Drift {
   Drift(Particles& grains, const LeesEdwardsCell& cell, double dt, double y_scale)
       : r(grains.position.data()),

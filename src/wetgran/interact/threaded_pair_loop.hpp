@@ -16,20 +16,51 @@
 
 namespace wetgran {
 
+/// First pair of chunk u of `team` chunks of the pair list (sorted by i): about n_pairs u / team,
+/// moved up to the first pair of its grain i.
+inline std::size_t pair_chunk_begin(const PairStore& pairs, std::size_t u, std::size_t team) {
+  const std::size_t n_pairs = pairs.size();
+  std::size_t k = n_pairs * u / team;
+  while (k > 0 && k < n_pairs && pairs.i[k] == pairs.i[k - 1]) ++k;
+  return k;
+}
+
+/// First grain of block u of `team`: the grains whose pairs (as i) are in chunk u, and the grains
+/// without pairs before the next chunk's first. The integrator's per-grain passes use the same
+/// blocks on several threads (Simulation), so that each grain's forces, written by one core in
+/// the pair loop, are kicked by that core. A function of the list only: a resumed run has them.
+inline std::size_t pair_block_begin(const PairStore& pairs, std::size_t n_grains, std::size_t u,
+                                    std::size_t team) {
+  if (u == 0) return 0;
+  if (u >= team) return n_grains;
+  const std::size_t k = pair_chunk_begin(pairs, u, team);
+  return k < pairs.size() ? pairs.i[k] : n_grains;
+}
+
+/// No per-block work after the pair loop (ThreadedPairLoop::run).
+struct NoBlockWork {
+  void operator()(std::size_t, std::size_t, std::size_t) const {}
+};
+
 class ThreadedPairLoop {
  public:
   explicit ThreadedPairLoop(int threads = 1) : threads_(threads < 1 ? 1 : threads) {}
   [[nodiscard]] int threads() const { return threads_; }
 
-  /// Clears grains.force and grains.torque, then runs the pair loop over every pair.
-  template <class Law>
+  /// Clears grains.force and grains.torque, then runs the pair loop over every pair. Then
+  /// block_work(g0, g1, t) on each thread t for its block of grains [g0, g1) (pair_block_begin),
+  /// whose forces are then final: per-grain work in the same parallel region, on the core that
+  /// wrote them (on 1 thread: block_work(0, n, 0) after the loop).
+  template <class Law, class BlockWork = NoBlockWork>
   void run(const PairLoopInput& in, const Law& law, const LeesEdwardsCell& cell, Particles& grains,
-           PairStore& pairs, InteractionEvents& events, PairLoopResult& result) {
+           PairStore& pairs, InteractionEvents& events, PairLoopResult& result,
+           const BlockWork& block_work = {}) {
     const int T = threads_;
     const std::size_t n_grains = grains.size(), n_pairs = pairs.size();
     if (T == 1) {
       for (std::size_t a = 0; a < n_grains; ++a) grains.force[a] = grains.torque[a] = Vec3{};
       compute_pair_forces(in, law, cell, grains, pairs, events, result);
+      block_work(std::size_t{0}, n_grains, std::size_t{0});
       return;
     }
     deferred_.resize(static_cast<std::size_t>(T));
@@ -42,16 +73,10 @@ class ThreadedPairLoop {
       // is split over it. Every thread finds every cut itself: no thread waits for another.
       const auto t = static_cast<std::size_t>(omp_get_thread_num());
       const auto team = static_cast<std::size_t>(omp_get_num_threads());
-      const auto cut = [&](std::size_t u) {  // first pair of chunk u: the first of its grain i
-        std::size_t k = n_pairs * u / team;
-        while (k > 0 && k < n_pairs && pairs.i[k] == pairs.i[k - 1]) ++k;
-        return k;
-      };
-      const auto first = [&](std::size_t u, std::size_t k) -> std::size_t {  // first grain of block u
-        return u == 0 ? 0 : u >= team ? n_grains : k < n_pairs ? pairs.i[k] : n_grains;
-      };
-      const std::size_t begin = cut(t), end = t + 1 < team ? cut(t + 1) : n_pairs;
-      const std::size_t g0 = first(t, begin), g1 = first(t + 1, end);
+      const std::size_t begin = pair_chunk_begin(pairs, t, team);
+      const std::size_t end = t + 1 < team ? pair_chunk_begin(pairs, t + 1, team) : n_pairs;
+      const std::size_t g0 = pair_block_begin(pairs, n_grains, t, team);
+      const std::size_t g1 = pair_block_begin(pairs, n_grains, t + 1, team);
       for (std::size_t a = g0; a < g1; ++a) grains.force[a] = grains.torque[a] = Vec3{};
       deferred_[t].clear();
       pair_forces_range<Law, true>(in, law, cell, grains, pairs, begin, end, grains.force.data(), grains.torque.data(),
@@ -64,6 +89,7 @@ class ThreadedPairLoop {
             grains.force[d.grain] -= d.force;
             grains.torque[d.grain] += d.torque;
           }
+      block_work(g0, g1, t);
     }
     result = PairLoopResult{};
     for (std::size_t t = 0; t < static_cast<std::size_t>(T); ++t) {

@@ -4,7 +4,6 @@
 #include <cmath>
 #include <fstream>
 #include <string>
-#include <tuple>
 #include <vector>
 
 #include "wetgran/engine/dynamics_revision.hpp"
@@ -59,6 +58,21 @@ nlohmann::json ratio_of_means(const TimeSeries& series, const std::string& a, co
   return entry_of(blocking_estimate(linear), ratio);
 }
 
+/// The columns that are ratios of two stresses (MODEL.md 4): summarised by ratio_of_means.
+struct StressRatio {
+  const char* name;
+  const char* numerator;
+  const char* denominator;
+};
+constexpr StressRatio stress_ratios[] = {{"mu", "sigma_xy", "sigma_yy"}, {"beta", "sigma_yy_cap", "sigma_yy"}};
+
+/// The ratio that column `name` holds, if the series has both of its stresses.
+const StressRatio* stress_ratio_of(const TimeSeries& series, const std::string& name) {
+  for (const StressRatio& r : stress_ratios)
+    if (name == r.name && has_column(series, r.numerator) && has_column(series, r.denominator)) return &r;
+  return nullptr;
+}
+
 }  // namespace
 
 nlohmann::json make_summary(const TimeSeries& series, const RunFacts& facts) {
@@ -77,17 +91,17 @@ nlohmann::json make_summary(const TimeSeries& series, const RunFacts& facts) {
                              : 0.0;
   s["steady_rows"] = series.rows() - first;
   bool all_plateau = true;
+  const bool steady = series.rows() > first;
   for (std::size_t c = 0; c < series.columns().size(); ++c) {
     const std::string& name = series.columns()[c];
     if (name == "strain" || name == "time") continue;
+    if (const StressRatio* ratio = stress_ratio_of(series, name); ratio && steady) {
+      s[name] = ratio_of_means(series, ratio->numerator, ratio->denominator, first);
+      continue;
+    }
     const BlockingEstimate e = blocking_estimate(series.column_values(c, first));
     s[name] = entry_of(e, e.mean);
   }
-  // The two ratios of stresses: the ratio of the steady means, in place of the rows' mean.
-  const std::size_t steady = series.rows() - first;
-  for (const auto& [name, a, b] : {std::tuple{"mu", "sigma_xy", "sigma_yy"}, std::tuple{"beta", "sigma_yy_cap", "sigma_yy"}})
-    if (steady > 0 && has_column(series, name) && has_column(series, a) && has_column(series, b))
-      s[name] = ratio_of_means(series, a, b, first);
   for (const std::string& name : series.columns())
     if (name != "strain" && name != "time") all_plateau = all_plateau && s[name].value("plateau", false);
   // A series too short for a blocking plateau is flagged, not hidden.

@@ -45,11 +45,19 @@ class VerletList {
     return track(grains, cell, dt, threads, [](std::size_t) {});
   }
   /// The same, with before_each(a) done to grain a just before its displacement is taken, in the
-  /// same loop: on several threads one parallel region then does both (Simulation::step passes
-  /// the drift). `cell` must be the cell after before_each has run on every grain.
+  /// same loop (Simulation::step passes the drift). `cell` must be the cell after before_each has
+  /// run on every grain.
   template <class BeforeEach>
   double track(const Particles& grains, const LeesEdwardsCell& cell, double dt, int threads,
                const BeforeEach& before_each);
+  /// track() inside a parallel region of at most `threads` threads that the caller runs:
+  /// start_tracking(threads) before it, track_block(...) by each thread t on its grains [a0, a1)
+  /// (the blocks covering every grain once), finish_tracking() after it for the largest step.
+  void start_tracking(int threads) { largest_.assign(static_cast<std::size_t>(threads < 1 ? 1 : threads), Largest{}); }
+  template <class BeforeEach>
+  void track_block(const Particles& grains, const LeesEdwardsCell& cell, double dt, std::size_t a0,
+                   std::size_t a1, std::size_t t, const BeforeEach& before_each);
+  double finish_tracking() { return combine_tracking(); }
   /// The grain whose step, as track() took it with these grains and cell, is the largest (the
   /// first such), or the first whose step is NaN. A second pass, for the rare blow-up report:
   /// track() itself keeps no index, so that its loop vectorises.
@@ -106,37 +114,41 @@ inline Vec3 non_affine_step(const Vec3& velocity, const Vec3& position, double g
 }
 
 template <class BeforeEach>
-double VerletList::track(const Particles& grains, const LeesEdwardsCell& cell, double dt, int threads,
-                         const BeforeEach& before_each) {
+void VerletList::track_block(const Particles& grains, const LeesEdwardsCell& cell, double dt, std::size_t a0,
+                             std::size_t a1, std::size_t t, const BeforeEach& before_each) {
   const double gammadot = cell.shear_rate();
   const double centre = 0.5 * cell.L2();
+  // The maxima are taken on the bits: for doubles >= 0 (squares) their order as unsigned
+  // integers is that of the values, and any NaN orders above every number. An integer maximum
+  // with no index kept is a loop the compiler vectorises; a running maximum of doubles with
+  // the index of its grain is not.
+  std::uint64_t step2 = 0, displacement2 = 0;
+  const Vec3* velocity = grains.velocity.data();
+  const Vec3* position = grains.position.data();
+  Vec3* displacement = displacement_.data();
+  for (std::size_t a = a0; a < a1; ++a) {
+    before_each(a);
+    const Vec3 step = non_affine_step(velocity[a], position[a], gammadot, centre, dt);
+    displacement[a] += step;
+    step2 = std::max(step2, std::bit_cast<std::uint64_t>(norm2(step)));
+    displacement2 = std::max(displacement2, std::bit_cast<std::uint64_t>(norm2(displacement[a])));
+  }
+  largest_[t] = Largest{std::bit_cast<double>(step2), std::bit_cast<double>(displacement2)};
+}
+
+template <class BeforeEach>
+double VerletList::track(const Particles& grains, const LeesEdwardsCell& cell, double dt, int threads,
+                         const BeforeEach& before_each) {
   const std::size_t n = grains.size();
   const int T = threads < 1 ? 1 : threads;
-  largest_.assign(static_cast<std::size_t>(T), Largest{});  // a member: no allocation in the step
+  start_tracking(T);  // a member: no allocation in the step
 #pragma omp parallel num_threads(T) if (T > 1)
   {
     const int t = T > 1 ? omp_get_thread_num() : 0;
     const int team = T > 1 ? omp_get_num_threads() : 1;  // the team granted may be smaller than T
-    const std::size_t a0 = n * t / team, a1 = n * (t + 1) / team;
-    // The maxima are taken on the bits: for doubles >= 0 (squares) their order as unsigned
-    // integers is that of the values, and any NaN orders above every number. An integer maximum
-    // with no index kept is a loop the compiler vectorises; a running maximum of doubles with
-    // the index of its grain is not.
-    std::uint64_t step2 = 0, displacement2 = 0;
-    const Vec3* velocity = grains.velocity.data();
-    const Vec3* position = grains.position.data();
-    Vec3* displacement = displacement_.data();
-    for (std::size_t a = a0; a < a1; ++a) {
-      before_each(a);
-      const Vec3 step = non_affine_step(velocity[a], position[a], gammadot, centre, dt);
-      displacement[a] += step;
-      step2 = std::max(step2, std::bit_cast<std::uint64_t>(norm2(step)));
-      displacement2 = std::max(displacement2, std::bit_cast<std::uint64_t>(norm2(displacement[a])));
-    }
-    const Largest mine{std::bit_cast<double>(step2), std::bit_cast<double>(displacement2)};
-    largest_[static_cast<std::size_t>(t)] = mine;
+    track_block(grains, cell, dt, n * t / team, n * (t + 1) / team, static_cast<std::size_t>(t), before_each);
   }
-  return combine_tracking();
+  return finish_tracking();
 }
 
 /// Carry the history of pairs present in both lists from `old_pairs` into `pairs`, whose (i, j)

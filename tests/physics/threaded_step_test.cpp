@@ -1,0 +1,75 @@
+// Simulation::step on several threads (two parallel regions, the pair loop's blocks of grains,
+// the servo found by every thread from the block sums) against the 1-thread step: the same
+// trajectory, cell height and servo rate to round-off across neighbour-list rebuilds, with and
+// without the servo, and on a thread count that leaves a block with no pairs of its own.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "support/test_systems.hpp"
+#include "wetgran/engine/simulation.hpp"
+
+using namespace wetgran;
+using wetgran::testing::small_packing;
+using wetgran::testing::small_parameters;
+
+namespace {
+
+Simulation sheared(const SimulationParameters& p, int threads, bool servo) {
+  SimulationOptions options;
+  options.threads = threads;
+  options.servo = servo;
+  return Simulation(p, small_packing(300).grains, small_packing(300).cell, options);
+}
+
+/// Largest |x_many - x_one| over grains, relative to the scale of the quantity.
+template <class Get>
+double worst(const Simulation& one, const Simulation& many, Get get, double scale) {
+  double w = 0.0;
+  for (std::size_t a = 0; a < one.grains().size(); ++a) w = std::max(w, norm(get(many, a) - get(one, a)) / scale);
+  return w;
+}
+
+void compare_with_one_thread(int threads, bool servo) {
+  const SimulationParameters p = small_parameters(300, 1.0, 0.3);
+  Simulation one = sheared(p, 1, servo), many = sheared(p, threads, servo);
+  for (int s = 0; s < 600; ++s) {
+    one.step();
+    many.step();
+  }
+  ASSERT_GT(one.verlet_list().builds(), 2) << "the test must cross neighbour-list rebuilds";
+  ASSERT_EQ(one.verlet_list().builds(), many.verlet_list().builds());
+  // A grain moves ~gammadot L2 t ~ 1 a here and its velocity is ~0.3 a/t0: a round-off
+  // difference of 1e-16 grows to ~1e-12 over these steps, a missed or doubled kick is ~1e-3.
+  const double v_scale = p.shear.I * one.cell().L2();
+  EXPECT_LT(worst(one, many, [](const Simulation& s, std::size_t a) { return s.grains().position[a]; }, one.cell().L2()), 1e-9);
+  EXPECT_LT(worst(one, many, [](const Simulation& s, std::size_t a) { return s.grains().velocity[a]; }, v_scale), 1e-9);
+  EXPECT_LT(worst(one, many, [](const Simulation& s, std::size_t a) { return s.grains().spin[a]; }, v_scale), 1e-9);
+  EXPECT_NEAR(many.cell().L2(), one.cell().L2(), 1e-12 * one.cell().L2());
+  EXPECT_NEAR(many.cell().image_offset(), one.cell().image_offset(), 1e-12 * one.cell().L1());
+  if (servo) {
+    ASSERT_NE(one.servo_rate(), 0.0) << "the servo must move the cell in this test";
+    EXPECT_NEAR(many.servo_rate(), one.servo_rate(), 1e-9 * std::abs(one.servo_rate()));
+    EXPECT_NEAR(many.measured_sigma_22(), one.measured_sigma_22(), 1e-9);
+  } else {
+    EXPECT_EQ(many.cell().L2(), small_packing(300).cell.L2());
+  }
+}
+
+}  // namespace
+
+TEST(ThreadedStep, TwoThreadsFollowTheOneThreadStepWithServo) { compare_with_one_thread(2, true); }
+TEST(ThreadedStep, TwoThreadsFollowTheOneThreadStepAtFixedHeight) { compare_with_one_thread(2, false); }
+// 300 grains on 7 threads: blocks of ~40 grains, shares crossing several blocks.
+TEST(ThreadedStep, SevenThreadsFollowTheOneThreadStep) { compare_with_one_thread(7, true); }
+
+TEST(ThreadedStep, TimersCountEveryPartOfTheStep) {
+  // The closing kick runs inside the pair loop's region and is moved from its timer to the
+  // integration's: neither may end up negative or empty.
+  const SimulationParameters p = small_parameters(300, 1.0, 0.3);
+  Simulation sim = sheared(p, 2, true);
+  for (int s = 0; s < 300; ++s) sim.step();
+  EXPECT_GT(sim.timers().pairs, 0.0);
+  EXPECT_GT(sim.timers().integrate, 0.0);
+  EXPECT_GT(sim.timers().neighbor, 0.0);
+}
