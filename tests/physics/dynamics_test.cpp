@@ -246,16 +246,38 @@ TEST(Dynamics, ServoHoldsSigma22AtPAtTheLargestInertialNumber) {
   EXPECT_LT(phi / n, 0.56);
 }
 
-TEST(Dynamics, TooLargeTimeStepIsReportedAsBlowUp) {
+namespace {
+
+/// The blow-up of a run with far too large a time step, on `threads` threads.
+NumericalBlowUp blow_up_of(int threads) {
   SimulationParameters p = small_parameters(200, 1.0, 0.1);
   p.time_step.dt = 0.05;  // a hundred times the contact resolution
-  Simulation sim(p, small_packing(200).grains, small_packing(200).cell);
+  SimulationOptions options;
+  options.threads = threads;
+  Simulation sim(p, small_packing(200).grains, small_packing(200).cell, options);
   try {
     for (int s = 0; s < 2000; ++s) sim.step();
-    FAIL() << "the run should have blown up";
   } catch (const NumericalBlowUp& e) {
-    EXPECT_NE(std::string(e.what()).find("time step"), std::string::npos) << e.what();
-    EXPECT_NE(std::string(e.what()).find("grain"), std::string::npos) << e.what();
-    EXPECT_LT(e.grain(), 200u);
+    return e;
   }
+  ADD_FAILURE() << "the run should have blown up";
+  return NumericalBlowUp(-1, 0, "");
+}
+
+}  // namespace
+
+TEST(Dynamics, TooLargeTimeStepIsReportedAsBlowUp) {
+  const NumericalBlowUp e = blow_up_of(1);
+  EXPECT_NE(std::string(e.what()).find("time step"), std::string::npos) << e.what();
+  EXPECT_NE(std::string(e.what()).find("grain"), std::string::npos) << e.what();
+  EXPECT_LT(e.grain(), 200u);
+}
+
+TEST(Dynamics, TwoThreadsReportTheBlowUpOfOneThread) {
+  // The 2-thread step kicks inside the pair loop's region: its report must still name the grain
+  // and step that the 1-thread step names (the velocities the tracking saw).
+  const NumericalBlowUp one = blow_up_of(1), two = blow_up_of(2);
+  EXPECT_EQ(two.step(), one.step());
+  EXPECT_EQ(two.grain(), one.grain());
+  EXPECT_EQ(std::string(two.what()).substr(0, 60), std::string(one.what()).substr(0, 60));
 }

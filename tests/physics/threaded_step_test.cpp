@@ -1,7 +1,7 @@
 // Simulation::step on several threads (two parallel regions, the pair loop's blocks of grains,
 // the servo found by every thread from the block sums) against the 1-thread step: the same
 // trajectory, cell height and servo rate to round-off across neighbour-list rebuilds, with and
-// without the servo, and on a thread count that leaves a block with no pairs of its own.
+// without the servo, and on 7 threads, whose pairs' shares cross several blocks.
 #include <gtest/gtest.h>
 
 #include <cmath>

@@ -135,25 +135,28 @@ void Simulation::compute_forces(ForceParts parts, const BlockWork& block_work) {
   force_parts_current_ = parts == ForceParts::record;
 }
 
-void Simulation::check_health(double largest_step) const {
+void Simulation::blow_up(const std::string& what, std::size_t index) const {
   // Reported by id: indices change at every rebuild (spatial renumbering); ids are the snapshots'.
-  const auto cause = [&](const std::string& what, std::size_t index) {
-    const std::size_t grain = grains_.id[index];
-    std::ostringstream msg;
-    msg << "numerical blow-up at step " << steps_ << " (strain " << strain() << "), grain "
-        << grain << ": " << what
-        << "; the time step dt = " << dt_
-        << " is likely too large for this stiffness and P* (raise time_step.safety)";
-    throw NumericalBlowUp(steps_, grain, msg.str());
-  };
+  const std::size_t grain = grains_.id[index];
+  std::ostringstream msg;
+  msg << "numerical blow-up at step " << steps_ << " (strain " << strain() << "), grain " << grain << ": " << what
+      << "; the time step dt = " << dt_ << " is likely too large for this stiffness and P* (raise time_step.safety)";
+  throw NumericalBlowUp(steps_, grain, msg.str());
+}
+
+void Simulation::check_largest_step(double largest_step) const {
+  // fastest_grain needs the velocities that track() saw, before the closing kick.
   if (!(largest_step <= 0.5 * verlet_.skin()))
-    cause(std::isfinite(largest_step) ? "moved more than half the Verlet skin in one step"
-                                      : "non-finite position or velocity",
-          VerletList::fastest_grain(grains_, cell_, dt_));
+    blow_up(std::isfinite(largest_step) ? "moved more than half the Verlet skin in one step"
+                                        : "non-finite position or velocity",
+            VerletList::fastest_grain(grains_, cell_, dt_));
+}
+
+void Simulation::check_overlaps() const {
   if (largest_deflection_ > options_.max_deflection)
-    cause("overlap " + std::to_string(largest_deflection_) + " a exceeds " +
-              std::to_string(options_.max_deflection) + " a",
-          pairs_.i[deepest_pair_]);
+    blow_up("overlap " + std::to_string(largest_deflection_) + " a exceeds " + std::to_string(options_.max_deflection) +
+                " a",
+            pairs_.i[deepest_pair_]);
 }
 
 void Simulation::rebuild_neighbors(double time) {
@@ -176,7 +179,8 @@ void Simulation::step(ForceParts parts) {
   const auto t2 = clock::now();
   compute_forces(parts);
   const auto t3 = clock::now();
-  check_health(largest_step);
+  check_largest_step(largest_step);
+  check_overlaps();
   kick(grains_, half);
   if (options_.servo) servo_.kick(measured_sigma_22(), cell_.L1() * cell_.L3(), half);
   const auto t4 = clock::now();
@@ -232,6 +236,7 @@ void Simulation::step_on_threads(ForceParts parts) {
   const double largest_step = verlet_.finish_tracking();
   const auto t1 = clock::now();
   ++steps_;
+  check_largest_step(largest_step);  // here: the closing kick is in the pair loop's region
   if (verlet_.needs_rebuild(cell_, time())) rebuild_neighbors(time());
   const auto t2 = clock::now();
   block_sums_.assign(static_cast<std::size_t>(T), 0.0);
@@ -243,7 +248,7 @@ void Simulation::step_on_threads(ForceParts parts) {
     if (t == 0) closing_kick_seconds = std::chrono::duration<double>(clock::now() - start).count();
   });
   const auto t3 = clock::now();
-  check_health(largest_step);
+  check_overlaps();
   if (options_.servo) servo_.kick(servo_sigma_22(virial_[1][1], total(), cell_.volume()), cell_.L1() * cell_.L3(), half);
   const auto t4 = clock::now();
   const auto seconds = [](auto d) { return std::chrono::duration<double>(d).count(); };

@@ -3,6 +3,7 @@
 // kick (grains and servo), drift (grains, L2, image offset), neighbour list if needed, pair forces,
 // kick (grains and servo). The engine knows nothing of output; observers read its state through the const accessors.
 #include <cstddef>
+#include <string>
 #include <vector>
 
 #include "wetgran/cell/lees_edwards_cell.hpp"
@@ -101,7 +102,11 @@ class Simulation {
   void step_on_threads(ForceParts parts);
   /// Renumbers the grains (options_.spatial_sort) and rebuilds the Verlet list.
   void rebuild_neighbors(double time);
-  void check_health(double largest_step) const;
+  /// Throw NumericalBlowUp if a grain moved more than half the skin in the step (or is not finite).
+  void check_largest_step(double largest_step) const;
+  /// Throw NumericalBlowUp if an overlap of the last force evaluation exceeds max_deflection.
+  void check_overlaps() const;
+  [[noreturn]] void blow_up(const std::string& what, std::size_t index) const;
 
   SimulationParameters params_;
   SimulationOptions options_;
