@@ -116,8 +116,8 @@ SimulationState Simulation::state() const {
 }
 
 double Simulation::measured_sigma_22() const {
-  const Vec3* v = grains_.velocity.data();
-  const double kinetic = sum_over_grains(grains_.size(), options_.threads, [v](std::size_t a) { return v[a].y * v[a].y; });
+  const double kinetic = sum_over_blocks(grains_.size(), options_.threads,
+                                         [this](std::size_t a0, std::size_t a1) { return sum_v2_squared(grains_, a0, a1); });
   return servo_sigma_22(virial_[1][1], kinetic, cell_.volume());
 }
 
