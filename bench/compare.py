@@ -39,6 +39,32 @@ def lammps(style, ranks, steps, skin):
     return r["particle_steps_per_second"], r
 
 
+def pairwise_median(numerator, denominator):
+    """Median over the pairs of numerator[p] / denominator[p] (runs of one pair are minutes apart)."""
+    return statistics.median(a / b for a, b in zip(numerator, denominator, strict=True))
+
+
+def target_figures(samples, peer):
+    """The issue's target figures from the per-pair speeds (particle-steps/s), each the median of
+    the pairwise ratios: per workload the 2-thread gain (`speedup_2t`, and LAMMPS's 2-rank gains
+    `lammps_speedup_2r`, `lammps_hh_speedup_2r`); the cost per grain of wet against dry
+    (`dry_over_wet_1t`, `_2t`: the target is at most 1.5) and the speed of large against wet
+    (`large_over_wet_1t`, `_2t`: the target is at least 0.85)."""
+    out = {}
+    for w, s in samples.items():
+        out[w] = {"speedup_2t": pairwise_median(s["wetgran_2t"], s["wetgran_1t"]),
+                  "lammps_speedup_2r": pairwise_median(peer["lammps_2r"], peer["lammps_1r"]),
+                  "lammps_hh_speedup_2r": pairwise_median(peer["lammps_hh_2r"], peer["lammps_hh_1r"])}
+    for t in ("1t", "2t"):
+        if "dry" in samples and "wet" in samples:
+            out["wet"][f"dry_over_wet_{t}"] = pairwise_median(samples["dry"][f"wetgran_{t}"],
+                                                              samples["wet"][f"wetgran_{t}"])
+        if "wet" in samples and "large" in samples:
+            out["large"][f"large_over_wet_{t}"] = pairwise_median(samples["large"][f"wetgran_{t}"],
+                                                                  samples["wet"][f"wetgran_{t}"])
+    return out
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__)
     ap.add_argument("--pairs", type=int, default=3)
@@ -82,6 +108,8 @@ def main():
         entry.update({k: statistics.median(v) for k, v in peer.items()})
         entry.update({k: statistics.median(v) for k, v in ratios[w].items()})
         results[w] = entry
+    for w, figures in target_figures(samples, peer).items():
+        results[w].update(figures)
     pathlib.Path(args.out).write_text(json.dumps(results, indent=2) + "\n")
     print(f"{'workload':8} {'wetgran 1t':>12} {'wetgran 2t':>12} {'LAMMPS 1r':>12} {'LAMMPS 2r':>12} "
           f"{'ratio 1t':>9} {'ratio 2t':>9} {'vs h/h 1t':>9} {'vs h/h 2t':>9}")
@@ -89,6 +117,13 @@ def main():
         e = results[w]
         print(f"{w:8} {e['wetgran_1t']:12.3g} {e['wetgran_2t']:12.3g} {e['lammps_1r']:12.3g} {e['lammps_2r']:12.3g} "
               f"{e['ratio_1t']:9.2f} {e['ratio_2t']:9.2f} {e['ratio_hh_1t']:9.2f} {e['ratio_hh_2t']:9.2f}")
+    print(f"\n{'workload':8} {'2t / 1t':>9} {'LAMMPS 2r / 1r':>15} {'h/h 2r / 1r':>12} {'per grain 1t / 2t':>18}")
+    for w in workloads:
+        e = results[w]
+        per_grain = next((f"{e[k + '_1t']:.2f} / {e[k + '_2t']:.2f} ({k})" for k in ("dry_over_wet", "large_over_wet")
+                          if k + "_1t" in e), "")
+        print(f"{w:8} {e['speedup_2t']:9.2f} {e['lammps_speedup_2r']:15.2f} {e['lammps_hh_speedup_2r']:12.2f} "
+              f" {per_grain}")
     states = [r["cores_before"]["two_threads"] for r in raw if "cores_before" in r]
     print("the 2 CPUs before the 2-thread runs: " +
           ", ".join(f"{states.count(s)} x {s}" for s in dict.fromkeys(states)))
