@@ -46,13 +46,19 @@ def pairwise_median(numerator, denominator):
 
 def target_figures(samples, peer):
     """The issue's target figures from the per-pair speeds (particle-steps/s), each the median of
-    the pairwise ratios: per workload the 2-thread gain (`speedup_2t`, and LAMMPS's 2-rank gains
+    the pairwise ratios: per workload wetgran against LAMMPS (`ratio_1t`, `ratio_2t` against
+    `pair granular`, `ratio_hh_1t`, `ratio_hh_2t` against `gran/hertz/history`; LAMMPS runs the dry
+    workload only), the 2-thread gain (`speedup_2t`, and LAMMPS's 2-rank gains
     `lammps_speedup_2r`, `lammps_hh_speedup_2r`); the cost per grain of wet against dry
     (`dry_over_wet_1t`, `_2t`: the target is at most 1.5) and the speed of large against wet
     (`large_over_wet_1t`, `_2t`: the target is at least 0.85)."""
     out = {}
     for w, s in samples.items():
-        out[w] = {"speedup_2t": pairwise_median(s["wetgran_2t"], s["wetgran_1t"]),
+        out[w] = {"ratio_1t": pairwise_median(s["wetgran_1t"], peer["lammps_1r"]),
+                  "ratio_2t": pairwise_median(s["wetgran_2t"], peer["lammps_2r"]),
+                  "ratio_hh_1t": pairwise_median(s["wetgran_1t"], peer["lammps_hh_1r"]),
+                  "ratio_hh_2t": pairwise_median(s["wetgran_2t"], peer["lammps_hh_2r"]),
+                  "speedup_2t": pairwise_median(s["wetgran_2t"], s["wetgran_1t"]),
                   "lammps_speedup_2r": pairwise_median(peer["lammps_2r"], peer["lammps_1r"]),
                   "lammps_hh_speedup_2r": pairwise_median(peer["lammps_hh_2r"], peer["lammps_hh_1r"])}
     for t in ("1t", "2t"):
@@ -78,7 +84,6 @@ def main():
     workloads = args.workloads.split(",")
     samples = {w: {k: [] for k in ("wetgran_1t", "wetgran_2t")} for w in workloads}
     peer = {k: [] for k in ("lammps_1r", "lammps_2r", "lammps_hh_1r", "lammps_hh_2r")}
-    ratios = {w: {k: [] for k in ("ratio_1t", "ratio_2t", "ratio_hh_1t", "ratio_hh_2t")} for w in workloads}
     raw = []
     for p in range(args.pairs):
         # One pair: LAMMPS (the dry peer figure) then wetgran on every workload, alternating.
@@ -97,16 +102,11 @@ def main():
                         else on_two_cpus(build, lambda: wetgran(build, w, t, args.steps)))
                 samples[w][f"wetgran_{t}t"].append(v)
                 raw.append({"pair": p, "run": f"wetgran_{w}_{t}t", **r})
-            ratios[w]["ratio_1t"].append(samples[w]["wetgran_1t"][-1] / lam["lammps_1r"][0])
-            ratios[w]["ratio_2t"].append(samples[w]["wetgran_2t"][-1] / lam["lammps_2r"][0])
-            ratios[w]["ratio_hh_1t"].append(samples[w]["wetgran_1t"][-1] / lam["lammps_hh_1r"][0])
-            ratios[w]["ratio_hh_2t"].append(samples[w]["wetgran_2t"][-1] / lam["lammps_hh_2r"][0])
         print(f"pair {p + 1}/{args.pairs} done", file=sys.stderr)
     results = {"steps": args.steps, "pairs": args.pairs, "lammps_skin": args.lammps_skin, "raw": raw}
     for w in workloads:
         entry = {k: statistics.median(v) for k, v in samples[w].items()}
         entry.update({k: statistics.median(v) for k, v in peer.items()})
-        entry.update({k: statistics.median(v) for k, v in ratios[w].items()})
         results[w] = entry
     for w, figures in target_figures(samples, peer).items():
         results[w].update(figures)

@@ -20,6 +20,10 @@ class TargetFigures(unittest.TestCase):
         self.assertAlmostEqual(figures["speedup_2t"], 1.9)
         self.assertAlmostEqual(figures["lammps_speedup_2r"], 1.8)  # 1.5, 1.9, 1.8
         self.assertAlmostEqual(figures["lammps_hh_speedup_2r"], 1.6)  # 1.5, 2.0, 1.6
+        self.assertAlmostEqual(figures["ratio_1t"], 1.0)  # 1.0, 1.0, 1.0
+        self.assertAlmostEqual(figures["ratio_2t"], 1.11111111)  # 1.2667, 0.5789, 1.1111
+        self.assertAlmostEqual(figures["ratio_hh_1t"], 1.0)  # 0.5, 1.0, 2.0
+        self.assertAlmostEqual(figures["ratio_hh_2t"], 0.63333333)  # 0.6333, 0.55, 2.5
 
     def test_per_grain_figures_compare_workloads_of_the_same_pair(self):
         samples = {"dry": {"wetgran_1t": [3.0, 6.0, 3.0], "wetgran_2t": [6.0, 6.0, 6.0]},
