@@ -31,6 +31,20 @@ void expect_same_dynamics(const Simulation& a, const Simulation& b, int step) {
   ASSERT_EQ(a.cell().L2(), b.cell().L2()) << "step " << step;
 }
 
+/// Number of pairs with a force part although they are not in the interaction it belongs to
+/// (F_N^e, F_N^v without touching, F_cap without a bridge): what a recorded step after skipped
+/// ones relies on, since it writes only the parts of contacts and bridges.
+std::size_t parts_without_interaction(const Simulation& sim) {
+  const PairStore& pairs = sim.pairs();
+  std::size_t n = 0;
+  for (std::size_t k = 0; k < pairs.size(); ++k) {
+    const bool touching = pairs.flags[k] & PairFlag::touching, bridged = pairs.flags[k] & PairFlag::bridged;
+    n += (!touching && (pairs.normal_elastic[k] != 0.0 || pairs.normal_viscous[k] != 0.0)) ||
+         (!bridged && pairs.capillary[k] != 0.0);
+  }
+  return n;
+}
+
 /// Number of pairs whose force parts differ between a and b.
 std::size_t differing_parts(const Simulation& a, const Simulation& b) {
   std::size_t n = 0;
@@ -57,6 +71,7 @@ void compare_with_always_recording(double Pstar, int threads) {
     sometimes.step(record ? ForceParts::record : ForceParts::skip);
     expect_same_dynamics(always, sometimes, s);
     ASSERT_EQ(sometimes.force_parts_current(), record) << "step " << s;
+    ASSERT_EQ(parts_without_interaction(sometimes), 0u) << "step " << s;
     if (record)
       ASSERT_EQ(differing_parts(always, sometimes), 0u) << "step " << s;
     else

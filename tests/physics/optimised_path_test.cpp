@@ -153,11 +153,18 @@ TEST(OptimisedPath, ThreadsNotGrantedByOpenMPLeaveNoPairOut) {
     system.evaluate(loop2, starved, pairs_starved, r2);
   }
   omp_set_max_active_levels(levels);
+  // To round-off, not bit for bit: the team of one runs the loop's deferring instance, which a
+  // native build (-march with FMA) may contract into multiply-adds differently. A pair left out
+  // or a force left uncleared differs by a whole contact force or by 1e9.
+  double largest = 0.0;
+  for (const Vec3& f : one.force) largest = std::max(largest, norm(f));
   for (std::size_t a = 0; a < one.size(); ++a) {
-    ASSERT_EQ(one.force[a], starved.force[a]) << "grain " << a;
-    ASSERT_EQ(one.torque[a], starved.torque[a]) << "grain " << a;
+    ASSERT_LT(norm(starved.force[a] - one.force[a]), 1e-12 * largest) << "grain " << a;
+    ASSERT_LT(norm(starved.torque[a] - one.torque[a]), 1e-12 * largest) << "grain " << a;
   }
-  EXPECT_EQ(r1.virial[0][1], r2.virial[0][1]);
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j)
+      EXPECT_NEAR(r2.virial[i][j], r1.virial[i][j], 1e-12 * std::abs(r1.virial[1][1]));
 }
 
 TEST(OptimisedPath, AnyThreadCountGivesTheOneThreadForcesToRoundOff) {

@@ -215,5 +215,33 @@ TEST(PairForcesCapillary, DryGrainsHaveNoBridges) {
   }
 }
 
+// A step that skips the force parts (PairLoopInput::record_force_parts) still clears the F_cap of
+// a bridge that breaks on it, since a later recorded step writes only bridged pairs'. The break
+// is placed within the loop's range, |r| = 1 + D0 in floating point, where the rounded gap
+// exceeds D0: the one place where a bridge ends without leaving the range.
+TEST(PairForcesCapillary, ABridgeBrokenOnASkippedStepLeavesNoCapillaryForce) {
+  TwoGrains s(true);
+  const Maugis law{kF0, kV};
+  s.grains.position[1] = {1.0, 5.0, 5.0};
+  s.grains.position[0] = {1.997, 5.0, 5.0};
+  s.evaluate(law);
+  ASSERT_EQ(s.pairs.flags[0], PairFlag::touching | PairFlag::bridged);
+  s.grains.position[0] = {2.05, 5.0, 5.0};
+  s.evaluate(law);
+  ASSERT_EQ(s.pairs.flags[0], PairFlag::bridged);
+  EXPECT_NEAR(s.pairs.capillary[0], maugis_by_hand(s.gap()), 1e-12);  // recorded
+  s.in.record_force_parts = false;
+  s.grains.position[1] = {1.0, 5.0, 5.0};
+  s.grains.position[0] = {2.1, 5.0, 5.0};
+  const double dx = s.grains.position[0].x - s.grains.position[1].x;
+  ASSERT_LE(dx * dx, (1.0 + kD0) * (1.0 + kD0)) << "the pair must be within the range";
+  ASSERT_GT(s.gap(), kD0) << "and beyond D0";
+  EXPECT_EQ(s.evaluate(law).x, 0.0);
+  EXPECT_EQ(s.pairs.flags[0], 0);
+  EXPECT_EQ(s.pairs.capillary[0], 0.0);
+  ASSERT_EQ(s.events.ended.size(), 2u);
+  EXPECT_EQ(s.events.ended[1].kind, InteractionEnd::bridge);
+}
+
 }  // namespace
 }  // namespace wetgran

@@ -59,9 +59,10 @@ struct PairLoopInput {
   double dt = 0.0;              ///< time step, t0
   double time = 0.0;            ///< time at which forces are evaluated, t0
   double dilation_rate = 0.0;   ///< L2dot / L2, the servo's affine strain rate along 2, 1/t0
-  /// Write the contacts' F_N^e, F_N^v and F_cap into the pair store. Only observers and
-  /// snapshots read them, at their sampling steps; the dynamics never do. Skipping them on the
-  /// other steps saves two or three streams of stores through the pair arrays.
+  /// Write the contacts' F_N^e, F_N^v and F_cap and the distant bridges' F_cap into the pair
+  /// store. Only observers and snapshots read them, at their sampling steps; the dynamics never
+  /// do. Skipping them on the other steps saves three or four streams of stores through the pair
+  /// arrays.
   bool record_force_parts = true;
 };
 
@@ -261,8 +262,8 @@ void pair_forces_range(const PairLoopInput& in, const Law& law, const LeesEdward
           if (ended)
             ended->push_back({InteractionEnd::bridge, id[i], id[j], bridge_birth[k], time});
           flags &= static_cast<std::uint8_t>(~PairFlag::bridged);
+          capillary[k] = 0.0;  // on every step: a later recorded one writes only bridged pairs'
         }
-        capillary[k] = 0.0;
         if (bridged) {  // a distant bridge: its force comes after this pass
           bridge_pair[nb] = static_cast<std::uint32_t>(k);
           bridge_i[nb] = i;
@@ -282,10 +283,11 @@ void pair_forces_range(const PairLoopInput& in, const Law& law, const LeesEdward
 
     if constexpr (wet) {
       for (std::size_t b = 0; b < nb; ++b) bridge_force[b] = capillary_law.force(bridge_gap[b]);  // vectorised
+      if (record_force_parts)
+        for (std::size_t b = 0; b < nb; ++b) capillary[bridge_pair[b]] = bridge_force[b];
       for (std::size_t b = 0; b < nb; ++b) {  // a distant bridge pulls along n only: no torque
         const double fcap = bridge_force[b];
         const Vec3 d{bridge_x[b], bridge_y[b], bridge_z[b]};
-        capillary[bridge_pair[b]] = fcap;
         const Vec3 f = fcap * (d * (1.0 / bridge_dist[b]));
         force[bridge_i[b]] += f;
         if (!deferring || bridge_j[b] < foreign.first)
@@ -323,8 +325,10 @@ void pair_forces_range(const PairLoopInput& in, const Law& law, const LeesEdward
         foreign.deferred->push_back({j, f, t});
       }
     }
-    // Pairs that are not contacts had theirs set or cleared above, whether recording or not, so
-    // after a recorded step every pair's parts are those of that step.
+    // A pair's parts are zero whenever it is neither touching nor bridged: they are cleared on
+    // every step where a contact or a bridge ends (or the pair leaves the range), recorded or
+    // not. So a recorded step, which writes those of the contacts and distant bridges, leaves
+    // every pair's parts those of that step.
     if (record_force_parts)
       for (std::size_t c = 0; c < nc; ++c) {
         const std::size_t p = batch.pair[c];
