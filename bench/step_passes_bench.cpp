@@ -1,7 +1,8 @@
 // Micro-benchmarks of the per-grain passes of a step, outside the pair loop: the half kick, the
 // servo's sum of v_2^2, the drift and the displacement tracking of the Verlet list, on 1 and 2
-// threads (docs/performance.md). N = 4000 grains in shear flow with velocity fluctuations, forces
-// and torques of the order of a contact's. Items are grains.
+// threads (docs/performance.md). N = 4000 grains (second argument 10: within one core's L2 here)
+// or 32 000 (20: the large workload's size, whose arrays do not fit) in shear flow with velocity
+// fluctuations, forces and torques of the order of a contact's. Items are grains.
 //   build-native/wetgran_bench --benchmark_filter=Pass
 #include <benchmark/benchmark.h>
 
@@ -19,8 +20,9 @@ namespace {
 
 constexpr double dt = 1e-3, shear_rate = 0.1;
 
-Configuration moving_grains() {
-  Configuration c = wetgran::bench::dense_configuration(10);
+/// 4 cells^3 grains.
+Configuration moving_grains(const benchmark::State& state) {
+  Configuration c = wetgran::bench::dense_configuration(static_cast<int>(state.range(1)));
   c.cell.set_shear_rate(shear_rate);
   std::mt19937_64 rng(11);
   std::normal_distribution<double> u(0.0, 0.01), f(0.0, 1.0);
@@ -41,7 +43,7 @@ int threads_of(const benchmark::State& state) { return static_cast<int>(state.ra
 
 // Kicks alternate in sign so that the velocities stay where they are.
 void BM_PassKick(benchmark::State& state) {
-  Configuration c = moving_grains();
+  Configuration c = moving_grains(state);
   double h = 0.5 * dt;
   for (auto _ : state) {
     kick(c.grains, h, threads_of(state));
@@ -50,10 +52,10 @@ void BM_PassKick(benchmark::State& state) {
   }
   items(state, c);
 }
-BENCHMARK(BM_PassKick)->Arg(1)->Arg(2)->UseRealTime();
+BENCHMARK(BM_PassKick)->ArgsProduct({{1, 2}, {10, 20}})->UseRealTime();
 
 void BM_PassSumV2Squared(benchmark::State& state) {
-  const Configuration c = moving_grains();
+  const Configuration c = moving_grains(state);
   const Vec3* v = c.grains.velocity.data();
   for (auto _ : state) {
     const double sum = sum_over_grains(c.grains.size(), threads_of(state), [v](std::size_t a) { return v[a].y * v[a].y; });
@@ -61,12 +63,12 @@ void BM_PassSumV2Squared(benchmark::State& state) {
   }
   items(state, c);
 }
-BENCHMARK(BM_PassSumV2Squared)->Arg(1)->Arg(2)->UseRealTime();
+BENCHMARK(BM_PassSumV2Squared)->ArgsProduct({{1, 2}, {10, 20}})->UseRealTime();
 
 // The kick and the v_2^2 sum of a step on several threads: two loops in one region, each
 // thread on its block (Simulation::step_on_threads).
 void BM_PassKickThenSumV2Squared(benchmark::State& state) {
-  Configuration c = moving_grains();
+  Configuration c = moving_grains(state);
   double h = 0.5 * dt;
   for (auto _ : state) {
     const double sum = sum_over_blocks(c.grains.size(), threads_of(state), [&](std::size_t a0, std::size_t a1) {
@@ -78,11 +80,11 @@ void BM_PassKickThenSumV2Squared(benchmark::State& state) {
   }
   items(state, c);
 }
-BENCHMARK(BM_PassKickThenSumV2Squared)->Arg(1)->Arg(2)->UseRealTime();
+BENCHMARK(BM_PassKickThenSumV2Squared)->ArgsProduct({{1, 2}, {10, 20}})->UseRealTime();
 
 // Drift forward and back: the grains stay in place (wraps included, where a grain is at a face).
 void BM_PassDrift(benchmark::State& state) {
-  Configuration c = moving_grains();
+  Configuration c = moving_grains(state);
   double step = dt;
   for (auto _ : state) {
     drift(c.grains, c.cell, step, 1.0, threads_of(state));
@@ -91,10 +93,10 @@ void BM_PassDrift(benchmark::State& state) {
   }
   items(state, c);
 }
-BENCHMARK(BM_PassDrift)->Arg(1)->Arg(2)->UseRealTime();
+BENCHMARK(BM_PassDrift)->ArgsProduct({{1, 2}, {10, 20}})->UseRealTime();
 
 void BM_PassTrack(benchmark::State& state) {
-  Configuration c = moving_grains();
+  Configuration c = moving_grains(state);
   VerletList verlet(1.0, 0.1);
   PairStore pairs;
   verlet.build(c.grains, c.cell, 0.0, pairs);
@@ -104,10 +106,10 @@ void BM_PassTrack(benchmark::State& state) {
   }
   items(state, c);
 }
-BENCHMARK(BM_PassTrack)->Arg(1)->Arg(2)->UseRealTime();
+BENCHMARK(BM_PassTrack)->ArgsProduct({{1, 2}, {10, 20}})->UseRealTime();
 
 void BM_PassDriftAndTrack(benchmark::State& state) {  // one loop, as Simulation::step on 2 threads
-  Configuration c = moving_grains();
+  Configuration c = moving_grains(state);
   VerletList verlet(1.0, 0.1);
   PairStore pairs;
   verlet.build(c.grains, c.cell, 0.0, pairs);
@@ -119,6 +121,6 @@ void BM_PassDriftAndTrack(benchmark::State& state) {  // one loop, as Simulation
   }
   items(state, c);
 }
-BENCHMARK(BM_PassDriftAndTrack)->Arg(1)->Arg(2)->UseRealTime();
+BENCHMARK(BM_PassDriftAndTrack)->ArgsProduct({{1, 2}, {10, 20}})->UseRealTime();
 
 }  // namespace
