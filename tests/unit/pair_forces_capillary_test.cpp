@@ -231,7 +231,6 @@ TEST(PairForcesCapillary, ABridgeBrokenOnASkippedStepLeavesNoCapillaryForce) {
   ASSERT_EQ(s.pairs.flags[0], PairFlag::bridged);
   EXPECT_NEAR(s.pairs.capillary[0], maugis_by_hand(s.gap()), 1e-12);  // recorded
   s.in.record_force_parts = false;
-  s.grains.position[1] = {1.0, 5.0, 5.0};
   s.grains.position[0] = {2.1, 5.0, 5.0};
   const double dx = s.grains.position[0].x - s.grains.position[1].x;
   ASSERT_LE(dx * dx, (1.0 + kD0) * (1.0 + kD0)) << "the pair must be within the range";
