@@ -6,7 +6,9 @@
 
 #include <omp.h>
 
+#include <algorithm>
 #include <cmath>
+#include <string>
 
 #include "support/reference_pair_forces.hpp"
 #include "support/test_systems.hpp"
@@ -115,6 +117,21 @@ struct ShearedSystem {
   }
 };
 
+/// `other`'s forces, torques and virial equal `one`'s to round-off: within 1e-12 of the largest
+/// force. A pair left out or a stale force differs by a whole contact force, or by 1e9.
+void expect_same_forces_to_round_off(const Particles& one, const PairLoopResult& r1, const Particles& other,
+                                     const PairLoopResult& r, const std::string& label) {
+  double largest = 0.0;
+  for (const Vec3& f : one.force) largest = std::max(largest, norm(f));
+  for (std::size_t a = 0; a < one.size(); ++a) {
+    ASSERT_LT(norm(other.force[a] - one.force[a]), 1e-12 * largest) << "grain " << a << label;
+    ASSERT_LT(norm(other.torque[a] - one.torque[a]), 1e-12 * largest) << "grain " << a << label;
+  }
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j)
+      EXPECT_NEAR(r.virial[i][j], r1.virial[i][j], 1e-12 * std::abs(r1.virial[1][1])) << label;
+}
+
 }  // namespace
 
 TEST(OptimisedPath, DryOneThreadMatchesReference) { compare(std::numeric_limits<double>::infinity(), 1); }
@@ -154,17 +171,8 @@ TEST(OptimisedPath, ThreadsNotGrantedByOpenMPLeaveNoPairOut) {
   }
   omp_set_max_active_levels(levels);
   // To round-off, not bit for bit: the team of one runs the loop's deferring instance, which a
-  // native build (-march with FMA) may contract into multiply-adds differently. A pair left out
-  // or a force left uncleared differs by a whole contact force or by 1e9.
-  double largest = 0.0;
-  for (const Vec3& f : one.force) largest = std::max(largest, norm(f));
-  for (std::size_t a = 0; a < one.size(); ++a) {
-    ASSERT_LT(norm(starved.force[a] - one.force[a]), 1e-12 * largest) << "grain " << a;
-    ASSERT_LT(norm(starved.torque[a] - one.torque[a]), 1e-12 * largest) << "grain " << a;
-  }
-  for (int i = 0; i < 3; ++i)
-    for (int j = 0; j < 3; ++j)
-      EXPECT_NEAR(r2.virial[i][j], r1.virial[i][j], 1e-12 * std::abs(r1.virial[1][1]));
+  // native build (-march with FMA) may contract into multiply-adds differently.
+  ASSERT_NO_FATAL_FAILURE(expect_same_forces_to_round_off(one, r1, starved, r2, ", a team of one"));
 }
 
 TEST(OptimisedPath, AnyThreadCountGivesTheOneThreadForcesToRoundOff) {
@@ -176,21 +184,13 @@ TEST(OptimisedPath, AnyThreadCountGivesTheOneThreadForcesToRoundOff) {
   PairLoopResult r1;
   ThreadedPairLoop loop1(1);
   system.evaluate(loop1, one, pairs_one, r1);
-  double largest = 0.0;
-  for (const Vec3& f : one.force) largest = std::max(largest, norm(f));
   for (int threads : {2, 3, 5}) {
     Particles many;
     PairStore pairs_many;
     PairLoopResult r;
     ThreadedPairLoop loop(threads);
     system.evaluate(loop, many, pairs_many, r);
-    for (std::size_t a = 0; a < one.size(); ++a) {
-      ASSERT_LT(norm(many.force[a] - one.force[a]), 1e-12 * largest) << "grain " << a << ", threads " << threads;
-      ASSERT_LT(norm(many.torque[a] - one.torque[a]), 1e-12 * largest) << "grain " << a << ", threads " << threads;
-    }
-    for (int i = 0; i < 3; ++i)
-      for (int j = 0; j < 3; ++j)
-        EXPECT_NEAR(r.virial[i][j], r1.virial[i][j], 1e-12 * std::abs(r1.virial[1][1])) << "threads " << threads;
+    ASSERT_NO_FATAL_FAILURE(expect_same_forces_to_round_off(one, r1, many, r, ", threads " + std::to_string(threads)));
     EXPECT_EQ(r.largest_deflection, r1.largest_deflection);
     for (std::size_t k = 0; k < pairs_one.size(); ++k) {
       ASSERT_EQ(pairs_many.flags[k], pairs_one.flags[k]) << "pair " << k;
