@@ -145,6 +145,9 @@ TEST(Dynamics, CompressionEndsInAnIsotropicPackingAtRestAtP) {
   Packing packing = random_gas(400, 0.3, 1.0, 3);
   compress_isotropically(p, packing);
   EXPECT_NEAR(packing.pressure, 1.0, 1e-3);
+  // Renumbered along the bins during the compression, the grains end with ids in index order, as
+  // load_packing gives them: a run from this packing and one from its file are the same run.
+  for (std::size_t a = 0; a < packing.grains.size(); ++a) ASSERT_EQ(packing.grains.id[a], a);
   const double phi = 400 * M_PI / 6.0 / packing.cell.volume();
   EXPECT_GT(phi, 0.62);
   EXPECT_LT(phi, 0.65);

@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "support/test_systems.hpp"
+#include "wetgran/engine/packing.hpp"
 #include "wetgran/engine/simulation.hpp"
 
 using namespace wetgran;
@@ -144,7 +145,52 @@ void compare_sorted_and_unsorted(double Pstar) {
           << "virial " << a << b;
 }
 
+/// The gas of random_gas(300) after `steps` steps of compress_isotropically (stopped through its
+/// progress call, made every 200 steps).
+Packing compressed_for(int steps, bool spatial_sort) {
+  SimulationParameters p = small_parameters(300, std::numeric_limits<double>::infinity(), 0.1);
+  p.material.kappa = 2000.0;  // as above: more motion per step, more rebuilds
+  Packing packing = random_gas(300, 0.3, 1.0, 3);
+  struct Stop {};
+  int calls = 0;
+  try {
+    compress_isotropically(
+        p, packing, [&](double, double, double) {
+          if (++calls * 200 >= steps) throw Stop{};
+        },
+        CompressionOptions{spatial_sort});
+    ADD_FAILURE() << "the compression ended before step " << steps;
+  } catch (const Stop&) {
+  }
+  return packing;
+}
+
 }  // namespace
+
+// The compression renumbers its grains too (the gas is in random order): the same compression,
+// grain by grain. A wrong image, a history on the wrong pair or a renumbering that loses a
+// grain's velocity would show at 1e-4 a and more.
+TEST(SpatialSort, CompressionIsTheSameByGrainId) {
+  const int steps = 4000;
+  const Packing sorted = compressed_for(steps, true), unsorted = compressed_for(steps, false);
+  const std::size_t N = unsorted.grains.size();
+  std::vector<std::uint32_t> identity(N);
+  std::iota(identity.begin(), identity.end(), 0u);
+  ASSERT_EQ(unsorted.grains.id, identity);
+  ASSERT_NE(sorted.grains.id, identity) << "the compression must renumber";
+  double worst_position = 0.0, worst_velocity = 0.0, largest_speed = 0.0;
+  for (std::size_t k = 0; k < N; ++k) {
+    const std::uint32_t g = sorted.grains.id[k];
+    worst_position = std::max(worst_position, norm(sorted.cell.minimum_image(sorted.grains.position[k] -
+                                                                             unsorted.grains.position[g])));
+    worst_velocity = std::max(worst_velocity, norm(sorted.grains.velocity[k] - unsorted.grains.velocity[g]));
+    largest_speed = std::max(largest_speed, norm(unsorted.grains.velocity[g]));
+  }
+  EXPECT_GT(largest_speed, 1e-3) << "the grains must be moving";
+  EXPECT_NEAR(sorted.cell.L1(), unsorted.cell.L1(), 1e-12 * unsorted.cell.L1()) << "the servo saw another p";
+  EXPECT_LT(worst_position, 1e-9);
+  EXPECT_LT(worst_velocity, 1e-9);
+}
 
 TEST(SpatialSort, WetRunIsTheSameByGrainId) { compare_sorted_and_unsorted(1.0); }
 TEST(SpatialSort, DryRunIsTheSameByGrainId) { compare_sorted_and_unsorted(std::numeric_limits<double>::infinity()); }

@@ -264,12 +264,20 @@ TEST(RenumberGrains, InversePermutationRestoresTheStore) {
 // ---------------------------------------------------------------------------------------------
 // The pair loop on a renumbered sheared packing
 
-/// A sheared packing after `steps` steps, in its original numbering (spatial_sort off), so that
-/// the spatial order is far from the identity and many pairs with tangential history swap ends.
+/// A sheared packing after `steps` steps, its grains in a random order (ids = indices) kept by
+/// the run (spatial_sort off), so that the spatial order is far from the identity and many pairs
+/// with tangential history swap ends. (compress_isotropically leaves its grains in bin order.)
 SimulationState sheared_state(const SimulationParameters& p, int steps) {
+  Particles grains = small_packing(300).grains;
+  std::vector<std::uint32_t> shuffled(grains.size());
+  std::iota(shuffled.begin(), shuffled.end(), 0u);
+  std::shuffle(shuffled.begin(), shuffled.end(), std::mt19937(5));
+  PairStore no_pairs;
+  renumber_grains(shuffled, grains, no_pairs);
+  std::iota(grains.id.begin(), grains.id.end(), 0u);
   SimulationOptions options;
   options.spatial_sort = false;
-  Simulation sim(p, small_packing(300).grains, small_packing(300).cell, options);
+  Simulation sim(p, grains, small_packing(300).cell, options);
   for (int s = 0; s < steps; ++s) sim.step();
   return sim.state();
 }

@@ -9,6 +9,7 @@
 #include "wetgran/integrate/time_step.hpp"
 #include "wetgran/integrate/velocity_verlet.hpp"
 #include "wetgran/interact/pair_forces.hpp"
+#include "wetgran/neighbor/spatial_order.hpp"
 #include "wetgran/neighbor/verlet_list.hpp"
 
 namespace wetgran {
@@ -63,7 +64,8 @@ Packing random_gas(int N, double phi, double aspect, std::uint64_t seed) {
 }
 
 void compress_isotropically(const SimulationParameters& params, Packing& packing,
-                            const std::function<void(double, double, double)>& progress) {
+                            const std::function<void(double, double, double)>& progress,
+                            const CompressionOptions& options) {
   // Frictionless, dry: the contact law alone, with the run's stiffness and damping.
   const HertzMindlin contact =
       HertzMindlin::from_material(params.material.kappa, params.material.nu, 0.0, params.material.zeta);
@@ -87,7 +89,14 @@ void compress_isotropically(const SimulationParameters& params, Packing& packing
     return (result.virial[0][0] + result.virial[1][1] + result.virial[2][2]) / (3.0 * cell.volume()) +
            kinetic;
   };
-  verlet.build(grains, cell, 0.0, pairs);
+  // Renumbered along the bins at each rebuild, as Simulation does: in the gas's random order a
+  // grain's partners lie anywhere in arrays that at large N exceed the L2 cache (1.53x per step
+  // at N = 32 000, docs/performance.md).
+  const auto rebuild = [&](double time) {
+    if (options.spatial_sort) renumber_grains(spatial_order(grains.position, cell, verlet.radius()), grains, pairs);
+    verlet.build(grains, cell, time, pairs);
+  };
+  rebuild(0.0);
   clear_forces(grains);
   compute_pair_forces(in, dry, cell, grains, pairs, events, result);
 
@@ -111,7 +120,7 @@ void compress_isotropically(const SimulationParameters& params, Packing& packing
     drift(grains, cell, dt, 1.0);
     verlet.track(grains, cell, dt);
     in.time = step * dt;
-    if (verlet.needs_rebuild(cell, in.time)) verlet.build(grains, cell, in.time, pairs);
+    if (verlet.needs_rebuild(cell, in.time)) rebuild(in.time);
     clear_forces(grains);
     compute_pair_forces(in, dry, cell, grains, pairs, events, result);
     kick(grains, 0.5 * dt);
@@ -124,6 +133,9 @@ void compress_isotropically(const SimulationParameters& params, Packing& packing
         packing.pressure = p_now;
         packing.steps = step;
         for (Vec3& v : grains.velocity) v = Vec3{};
+        // Ids in index order, as load_packing gives them: a run from this packing and one from
+        // its file are the same run.
+        for (std::size_t a = 0; a < grains.size(); ++a) grains.id[a] = static_cast<std::uint32_t>(a);
         return;
       }
     }

@@ -24,10 +24,19 @@ Packing random_gas(int N, double phi, double aspect, std::uint64_t seed);
 /// Solid fraction N pi a^3 / (6 L1 L2 L3).
 double solid_fraction(std::size_t N, const LeesEdwardsCell& cell);
 
+/// How compress_isotropically runs. Either choice gives the same compression to round-off (which
+/// the chaos of the gas then amplifies into another packing of the same protocol). It runs on one
+/// thread: a packing must not depend on the thread count of the run that makes it.
+struct CompressionOptions {
+  bool spatial_sort = true;  ///< renumber the grains along the cell-list bins at each rebuild
+};
+
 /// Compress isotropically, frictionless and dry, until p = P within the tolerance and the grains
-/// are at rest. progress(phi, p, kinetic) is called now and then (may be empty); kinetic is the
-/// kinetic pressure, which must fall below 1e-2 x tolerance.
+/// are at rest. progress(phi, p, kinetic) is called every 200 steps (may be empty); kinetic is
+/// the kinetic pressure, which must fall below 1e-2 x tolerance. The packing's grains end in
+/// the order of the bins, with ids equal to their indices (as load_packing gives them).
 void compress_isotropically(const SimulationParameters& params, Packing& packing,
-                            const std::function<void(double, double, double)>& progress = {});
+                            const std::function<void(double, double, double)>& progress = {},
+                            const CompressionOptions& options = {});
 
 }  // namespace wetgran
