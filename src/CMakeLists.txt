@@ -27,16 +27,20 @@ add_library(wetgran_io STATIC
 )
 target_link_libraries(wetgran_io PUBLIC wetgran_measure tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json fmt::fmt)
 
+# The terminal's progress line (its text a pure function, tested).
+add_library(wetgran_progress STATIC wetgran/app/progress.cpp)
+target_include_directories(wetgran_progress PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(wetgran_progress PUBLIC fmt::fmt)
+
 add_executable(wetgran
   wetgran/app/main.cpp
   wetgran/app/run_command.cpp
   wetgran/app/report_command.cpp
   wetgran/app/packing_command.cpp
   wetgran/app/run_driver.cpp
-  wetgran/app/progress.cpp
   wetgran/app/sweep_command.cpp
 )
-target_link_libraries(wetgran PRIVATE wetgran_io CLI11::CLI11 fmt::fmt Threads::Threads)
+target_link_libraries(wetgran PRIVATE wetgran_io wetgran_progress CLI11::CLI11 fmt::fmt Threads::Threads)
 set_target_properties(wetgran PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 # The sweep launchers find python/ in the source tree when the build directory is elsewhere.
 set_source_files_properties(wetgran/app/sweep_command.cpp PROPERTIES

@@ -5,7 +5,7 @@ foreach(level unit oracle physics)
   file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${level}/*.cpp)
   if(sources)
     add_executable(test_${level} ${sources})
-    target_link_libraries(test_${level} PRIVATE wetgran_io GTest::gtest_main GTest::gmock)
+    target_link_libraries(test_${level} PRIVATE wetgran_io wetgran_progress GTest::gtest_main GTest::gmock)
     target_include_directories(test_${level} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
     gtest_discover_tests(test_${level} TEST_PREFIX "${level}." DISCOVERY_TIMEOUT 60
                          PROPERTIES LABELS ${level})

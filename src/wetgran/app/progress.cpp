@@ -15,8 +15,21 @@ std::string format_duration(double seconds) {
   return fmt::format("{}:{:02}", s / 60, s % 60);
 }
 
-Progress::Progress(std::string stage, double target)
-    : stage_(std::move(stage)), target_(target), tty_(isatty(fileno(stderr)) != 0) {
+std::string progress_text(const std::string& stage, double value, double target, double start, double elapsed,
+                          long steps, double particle_steps, const std::string& extra, EndEstimate end) {
+  const double steps_per_second = elapsed > 0 ? steps / elapsed : 0.0;
+  const double particle_steps_per_second = elapsed > 0 ? particle_steps / elapsed : 0.0;
+  if (end == EndEstimate::unknown)
+    return fmt::format("{} {:.3f}  {:.3g} steps/s  {:.3g} particle-steps/s  {}  elapsed {}", stage, value,
+                       steps_per_second, particle_steps_per_second, extra, format_duration(elapsed));
+  const double done = value - start;
+  const double left = done > 0 ? elapsed * (target - value) / done : NAN;
+  return fmt::format("{} {:.3f}/{:.3f}  {:.3g} steps/s  {:.3g} particle-steps/s  {}  left {}", stage, value, target,
+                     steps_per_second, particle_steps_per_second, extra, format_duration(left));
+}
+
+Progress::Progress(std::string stage, double target, EndEstimate end)
+    : stage_(std::move(stage)), target_(target), end_(end), tty_(isatty(fileno(stderr)) != 0) {
   start_ = last_ = std::chrono::steady_clock::now();
 }
 
@@ -28,12 +41,9 @@ void Progress::update(double value, long steps, double particle_steps, const std
   last_ = now;
   shown_ = true;
   const double elapsed = std::chrono::duration<double>(now - start_).count();
-  const double done = value - start_value_;
-  const double left = done > 0 ? elapsed * (target_ - value) / done : NAN;
-  std::fprintf(stderr, tty_ ? "\r%s %.3f/%.3f  %.3g steps/s  %.3g particle-steps/s  %s  left %s   "
-                            : "%s %.3f/%.3f  %.3g steps/s  %.3g particle-steps/s  %s  left %s\n",
-               stage_.c_str(), value, target_, elapsed > 0 ? steps / elapsed : 0.0,
-               elapsed > 0 ? particle_steps / elapsed : 0.0, extra.c_str(), format_duration(left).c_str());
+  const std::string text =
+      progress_text(stage_, value, target_, start_value_, elapsed, steps, particle_steps, extra, end_);
+  std::fprintf(stderr, tty_ ? "\r%s   " : "%s\n", text.c_str());
   std::fflush(stderr);
 }
 

@@ -51,12 +51,16 @@ Packing prepare_packing(const SimulationParameters& p, const fs::path& out) {
   }
   if (file.has_parent_path()) fs::create_directories(file.parent_path());
   Packing packing = random_gas(p.system.N, p.packing.initial_phi, p.system.aspect, p.system.seed);
-  Progress progress("packing: phi", 0.64);
+  // The compression ends when the grains come to rest at P: the conditions are shown, and the
+  // time elapsed, since no time left can be foreseen.
+  Progress progress("packing: phi", 0.0, EndEstimate::unknown);
+  const double tolerance = p.packing.tolerance;
   long calls = 0;
   compress_isotropically(p, packing, [&](double phi, double pressure, double kinetic) {
     ++calls;
     progress.update(phi, calls * 200, calls * 200.0 * p.system.N,
-                    fmt::format("p/P {:.4f}  kinetic/P {:.1e}", pressure, kinetic));
+                    fmt::format("p/P {:.4f} (ends within {:.0e} of 1)  kinetic/P {:.1e} (ends below {:.1e})",
+                                pressure, tolerance, kinetic, 1e-2 * tolerance));
   });
   progress.finish();
   save_packing(file, packing);
