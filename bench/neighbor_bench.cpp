@@ -22,8 +22,7 @@ void items(benchmark::State& state, const Configuration& c) {
   state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations() * c.grains.size()));
 }
 
-void BM_RebuildFindPairs(benchmark::State& state) {
-  const Configuration c = dense_configuration(10);
+void find_pairs_of(benchmark::State& state, const Configuration& c) {
   PairIndices out;
   for (auto _ : state) {
     find_pairs(c.grains.position, c.cell, list_radius, out, static_cast<int>(state.range(0)));
@@ -32,7 +31,18 @@ void BM_RebuildFindPairs(benchmark::State& state) {
   state.counters["pairs"] = static_cast<double>(out.i.size());
   items(state, c);
 }
+
+void BM_RebuildFindPairs(benchmark::State& state) { find_pairs_of(state, dense_configuration(10)); }
 BENCHMARK(BM_RebuildFindPairs)->Arg(1)->Arg(2)->UseRealTime();
+
+void BM_RebuildFindPairsInBinOrder(benchmark::State& state) {
+  // The grains in bin order, as they are at every rebuild of a run (Simulation renumbers first).
+  Configuration c = dense_configuration(10);
+  PairStore no_pairs;
+  renumber_grains(spatial_order(c.grains.position, c.cell, list_radius), c.grains, no_pairs);
+  find_pairs_of(state, c);
+}
+BENCHMARK(BM_RebuildFindPairsInBinOrder)->Arg(1)->Arg(2)->UseRealTime();
 
 void BM_RebuildRenumber(benchmark::State& state) {
   // The grains are already in bin order, as they are at every rebuild but the first.

@@ -3,7 +3,8 @@
 // distance over the Lees-Edwards images (j shifted by (ky offset + kx L1, ky L2, kz L3)) --
 // at several image offsets (0, L1/3, close to L1, ...), cell heights, aspect ratios and radii,
 // including cells too small for three bins (the all-pairs fallback), and grains crowded against
-// the faces normal to 2; and on several threads the same list, pair for pair. Lengths in a.
+// the faces normal to 2, and with the grains numbered along 2 as a run renumbers them; and on
+// several threads the same list, pair for pair. Lengths in a.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -13,6 +14,7 @@
 #include <random>
 #include <set>
 #include <string>
+#include <tuple>
 #include <utility>
 #include <vector>
 
@@ -90,10 +92,16 @@ std::vector<Vec3> random_positions(const Case& c, std::uint64_t seed) {
   return r;
 }
 
-void check_case(const Case& c, std::uint64_t seed) {
-  SCOPED_TRACE(c.name() + " seed=" + std::to_string(seed));
+/// ordered: grains numbered along 2, then 3, then 1, as a run's renumbering leaves them (most
+/// neighbour bins then hold only lower or only higher indices).
+void check_case(const Case& c, std::uint64_t seed, bool ordered = false) {
+  SCOPED_TRACE(c.name() + " seed=" + std::to_string(seed) + (ordered ? " ordered" : ""));
   ASSERT_LT(c.radius, 0.5 * std::min({c.L1, c.L2, c.L3})) << "find_pairs precondition";
-  const std::vector<Vec3> r = random_positions(c, seed);
+  std::vector<Vec3> r = random_positions(c, seed);
+  if (ordered)
+    std::sort(r.begin(), r.end(), [](const Vec3& p, const Vec3& q) {
+      return std::make_tuple(p.y, p.z, p.x) < std::make_tuple(q.y, q.z, q.x);
+    });
   LeesEdwardsCell cell(c.L1, c.L2, c.L3);
   cell.set_image_offset(c.offset);
   PairIndices found;
@@ -137,6 +145,14 @@ TEST(CellListOracle, MatchesBruteForceAtSeveralOffsets) {
   for (double offset : {0.0, L1 / 3.0, 0.5, 1.1, 4.99, 5.0, 7.3, L1 - 1e-9, L1 - 0.3}) {
     check_case({L1, 10.0, 10.0, offset, 1.1, 700, false}, 1);
     check_case({L1, 10.0, 10.0, offset, 1.1, 700, true}, 2);
+  }
+}
+
+TEST(CellListOracle, MatchesBruteForceWithGrainsNumberedInSpace) {
+  std::uint64_t seed = 50;
+  for (double offset : {0.0, 10.0 / 3.0, 9.999}) {
+    check_case({10.0, 10.0, 10.0, offset, 1.1, 700, true}, seed++, true);
+    check_case({10.0, 7.3, 8.0, offset, 1.25, 500, false}, seed++, true);
   }
 }
 

@@ -78,9 +78,15 @@ void find_pairs(const std::vector<Vec3>& position, const LeesEdwardsCell& cell, 
           const int row_slab = (row_w * nz + wrap_once(bz + dz, nz)) * nx;
           for (int k = 0, bx = bx_first; k <= bx_hi - bx_lo; ++k, bx = bx + 1 == nx ? 0 : bx + 1) {
             const int b = row_slab + bx;
-            for (std::uint32_t s = head[b]; s < head[b + 1]; ++s) {
+            // A bin's grains are in index order (the counting sort is stable): those up to a
+            // are skipped at once, and the whole bin when its last one is, as are the bins
+            // before a's own in the bin order that the run renumbers the grains along.
+            const std::uint32_t s_end = head[b + 1];
+            std::uint32_t s = head[b];
+            if (s == s_end || sorted[s_end - 1] <= a) continue;
+            while (sorted[s] <= a) ++s;
+            for (; s < s_end; ++s) {
               const std::uint32_t c = sorted[s];
-              if (c <= a) continue;
               int image_y = 0;
               if (norm2(cell.nearest_image_in_cell(r - position[c], image_y)) < r2) found.push_back(c);
             }
