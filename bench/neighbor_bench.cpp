@@ -39,7 +39,7 @@ void BM_RebuildFindPairsInBinOrder(benchmark::State& state) {
   // The grains in bin order, as they are at every rebuild of a run (Simulation renumbers first).
   Configuration c = dense_configuration(10);
   PairStore no_pairs;
-  renumber_grains(spatial_order(c.grains.position, c.cell, list_radius), c.grains, no_pairs);
+  renumber_along_bins(c.grains, no_pairs, c.cell, list_radius);
   find_pairs_of(state, c);
 }
 BENCHMARK(BM_RebuildFindPairsInBinOrder)->Arg(1)->Arg(2)->UseRealTime();
@@ -49,10 +49,10 @@ void BM_RebuildRenumber(benchmark::State& state) {
   Configuration c = dense_configuration(10);
   VerletList verlet(1.0, list_radius - 1.0);
   PairStore pairs;
-  renumber_grains(spatial_order(c.grains.position, c.cell, list_radius), c.grains, pairs);
+  renumber_along_bins(c.grains, pairs, c.cell, list_radius);
   verlet.build(c.grains, c.cell, 0.0, pairs);
   for (auto _ : state) {
-    const auto new_index = renumber_grains(spatial_order(c.grains.position, c.cell, list_radius), c.grains, pairs);
+    const auto new_index = renumber_along_bins(c.grains, pairs, c.cell, list_radius);
     benchmark::DoNotOptimize(new_index.data());
   }
   items(state, c);

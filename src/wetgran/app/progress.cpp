@@ -17,15 +17,13 @@ std::string format_duration(double seconds) {
 
 std::string progress_text(const std::string& stage, double value, double target, double start, double elapsed,
                           long steps, double particle_steps, const std::string& extra, EndEstimate end) {
-  const double steps_per_second = elapsed > 0 ? steps / elapsed : 0.0;
-  const double particle_steps_per_second = elapsed > 0 ? particle_steps / elapsed : 0.0;
+  const std::string rates = fmt::format("{:.3g} steps/s  {:.3g} particle-steps/s  {}", elapsed > 0 ? steps / elapsed : 0.0,
+                                        elapsed > 0 ? particle_steps / elapsed : 0.0, extra);
   if (end == EndEstimate::unknown)
-    return fmt::format("{} {:.3f}  {:.3g} steps/s  {:.3g} particle-steps/s  {}  elapsed {}", stage, value,
-                       steps_per_second, particle_steps_per_second, extra, format_duration(elapsed));
+    return fmt::format("{} {:.3f}  {}  elapsed {}", stage, value, rates, format_duration(elapsed));
   const double done = value - start;
   const double left = done > 0 ? elapsed * (target - value) / done : NAN;
-  return fmt::format("{} {:.3f}/{:.3f}  {:.3g} steps/s  {:.3g} particle-steps/s  {}  left {}", stage, value, target,
-                     steps_per_second, particle_steps_per_second, extra, format_duration(left));
+  return fmt::format("{} {:.3f}/{:.3f}  {}  left {}", stage, value, target, rates, format_duration(left));
 }
 
 Progress::Progress(std::string stage, double target, EndEstimate end)

@@ -93,7 +93,7 @@ void compress_isotropically(const SimulationParameters& params, Packing& packing
   // grain's partners lie anywhere in arrays that at large N exceed the L2 cache (1.53x per step
   // at N = 32 000, docs/performance.md).
   const auto rebuild = [&](double time) {
-    if (options.spatial_sort) renumber_grains(spatial_order(grains.position, cell, verlet.radius()), grains, pairs);
+    if (options.spatial_sort) renumber_along_bins(grains, pairs, cell, verlet.radius());
     verlet.build(grains, cell, time, pairs);
   };
   rebuild(0.0);

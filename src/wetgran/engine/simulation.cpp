@@ -160,7 +160,7 @@ void Simulation::check_overlaps() const {
 }
 
 void Simulation::rebuild_neighbors(double time) {
-  if (options_.spatial_sort) renumber_grains(spatial_order(grains_.position, cell_, verlet_.radius()), grains_, pairs_);
+  if (options_.spatial_sort) renumber_along_bins(grains_, pairs_, cell_, verlet_.radius());
   verlet_.build(grains_, cell_, time, pairs_, options_.threads);
 }
 

@@ -23,4 +23,11 @@ std::vector<std::uint32_t> spatial_order(const std::vector<Vec3>& position, cons
 std::vector<std::uint32_t> renumber_grains(const std::vector<std::uint32_t>& order, Particles& grains,
                                            PairStore& pairs);
 
+/// renumber_grains(spatial_order(...)): grains and pairs into the order of the bins of size
+/// >= bin_width, as a run and the compression do before each list rebuild.
+inline std::vector<std::uint32_t> renumber_along_bins(Particles& grains, PairStore& pairs, const LeesEdwardsCell& cell,
+                                                      double bin_width) {
+  return renumber_grains(spatial_order(grains.position, cell, bin_width), grains, pairs);
+}
+
 }  // namespace wetgran
