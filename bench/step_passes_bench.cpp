@@ -56,9 +56,9 @@ BENCHMARK(BM_PassKick)->ArgsProduct({{1, 2}, {10, 20}})->UseRealTime();
 
 void BM_PassSumV2Squared(benchmark::State& state) {
   const Configuration c = moving_grains(state);
-  const Vec3* v = c.grains.velocity.data();
   for (auto _ : state) {
-    const double sum = sum_over_grains(c.grains.size(), threads_of(state), [v](std::size_t a) { return v[a].y * v[a].y; });
+    const double sum = sum_over_blocks(c.grains.size(), threads_of(state),
+                                       [&](std::size_t a0, std::size_t a1) { return sum_v2_squared(c.grains, a0, a1); });
     benchmark::DoNotOptimize(sum);
   }
   items(state, c);
@@ -108,14 +108,15 @@ void BM_PassTrack(benchmark::State& state) {
 }
 BENCHMARK(BM_PassTrack)->ArgsProduct({{1, 2}, {10, 20}})->UseRealTime();
 
-void BM_PassDriftAndTrack(benchmark::State& state) {  // one loop, as Simulation::step on 2 threads
+void BM_PassDriftAndTrack(benchmark::State& state) {  // one after the other, as in a step
   Configuration c = moving_grains(state);
   VerletList verlet(1.0, 0.1);
   PairStore pairs;
   verlet.build(c.grains, c.cell, 0.0, pairs);
   double step = dt;
   for (auto _ : state) {
-    const double largest = verlet.track(c.grains, c.cell, dt, threads_of(state), Drift(c.grains, c.cell, step, 1.0));
+    drift(c.grains, c.cell, step, 1.0, threads_of(state));
+    const double largest = verlet.track(c.grains, c.cell, dt, threads_of(state));
     step = -step;
     benchmark::DoNotOptimize(largest);
   }

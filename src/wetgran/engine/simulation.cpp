@@ -171,7 +171,7 @@ void Simulation::step(ForceParts parts) {
   const double half = 0.5 * dt_;
   kick(grains_, half);
   const double y_scale = open_cell_step(servo_, cell_, options_.servo, options_.servo ? measured_sigma_22() : 0.0, dt_);
-  drift(grains_, cell_, dt_, y_scale);  // two loops: the drift alone vectorises
+  drift(grains_, cell_, dt_, y_scale);
   const auto t1 = clock::now();
   const double largest_step = verlet_.track(grains_, cell_, dt_);
   ++steps_;
@@ -225,7 +225,8 @@ void Simulation::step_on_threads(ForceParts parts) {
     StressServo servo = servo_;
     LeesEdwardsCell cell = cell_;
     const double y_scale = open_cell_step(servo, cell, options_.servo, sigma_22, dt_);
-    verlet_.track_block(grains_, cell, dt_, a0, a1, t, Drift(grains_, cell, dt_, y_scale));
+    drift_block(grains_, cell, dt_, y_scale, a0, a1);
+    verlet_.track_block(grains_, cell, dt_, a0, a1, t);
     if (t == 0) {
       servo_after = servo;
       cell_after = cell;

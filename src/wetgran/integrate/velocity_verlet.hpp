@@ -22,12 +22,19 @@ inline void kick_block(Particles& grains, double half_dt, std::size_t a0, std::s
 }
 
 /// sum of v_2^2 over grains [a0, a1): the kinetic part of sigma_22 for the servo. A loop of its
-/// own: fused into the kick's, neither vectorises.
+/// own: fused into the kick's, neither vectorises. Summed in 8 partial sums (grain a into sum
+/// (a - a0) mod 8), added pairwise at the end: the compiler keeps them in vector registers, where
+/// a single running sum would wait for the previous addition at every grain. A fixed order, the
+/// same on every machine; it differs from the sum in grain order by round-off only.
 inline double sum_v2_squared(const Particles& grains, std::size_t a0, std::size_t a1) {
+  constexpr std::size_t lanes = 8;
   const Vec3* v = grains.velocity.data();
-  double sum = 0.0;
-  for (std::size_t a = a0; a < a1; ++a) sum += v[a].y * v[a].y;
-  return sum;
+  double part[lanes] = {};
+  std::size_t a = a0;
+  for (; a + lanes <= a1; a += lanes)
+    for (std::size_t l = 0; l < lanes; ++l) part[l] += v[a + l].y * v[a + l].y;
+  for (std::size_t l = 0; a < a1; ++a, ++l) part[l] += v[a].y * v[a].y;
+  return ((part[0] + part[1]) + (part[2] + part[3])) + ((part[4] + part[5]) + (part[6] + part[7]));
 }
 
 // Kick and drift are independent per grain: any thread count gives the same bits.
@@ -36,8 +43,9 @@ inline void kick(Particles& grains, double half_dt, int threads = 1) {
                  [&](std::size_t a0, std::size_t a1) { kick_block(grains, half_dt, a0, a1); });
 }
 
-/// x += v dt, then the affine rescaling of the 2-coordinates by the servo (y *= L2_new / L2_old)
-/// and the wrap into the cell with Lees-Edwards shifts. `cell` already holds the new L2.
+/// x += v dt for grains [a0, a1), then the affine rescaling of the 2-coordinates by the servo
+/// (y *= L2_new / L2_old) and the wrap into the cell with Lees-Edwards shifts. `cell` already
+/// holds the new L2.
 ///
 /// The rescaling carries the mean flow with it: v_1 gains gammadot (y_new - y_old) - gammadot
 /// (L2_new - L2_old) / 2, so that the fluctuating velocity v_1 - gammadot (x_2 - L2/2) is
@@ -46,32 +54,40 @@ inline void kick(Particles& grains, double half_dt, int threads = 1) {
 /// the Lees-Edwards face that only momentum diffusion removes, over tens of strain units at
 /// I ~ 0.5 (a dilute, fast-sheared layer pinned at x_2 = 0, docs/reproduction.md).
 ///
-/// Drift is the per-grain step, so that another per-grain pass can share its loop (the
-/// displacement tracking does on several threads: one loop instead of two).
-struct Drift {
-  Drift(Particles& grains, const LeesEdwardsCell& cell, double dt, double y_scale)
-      : r(grains.position.data()),
-        v(grains.velocity.data()),
-        box(cell),
-        dt(dt),
-        y_scale(y_scale),
-        profile_gain(cell.shear_rate() * (y_scale - 1.0)),
-        old_centre(0.5 * cell.L2() / y_scale) {}
-  void operator()(std::size_t a) const {
-    r[a] += dt * v[a];
-    v[a].x += profile_gain * (r[a].y - old_centre);
-    r[a].y *= y_scale;
-    box.wrap(r[a], v[a]);
+/// In stretches of 64 grains: the arithmetic of a stretch in one loop without branches, with an
+/// or of the "outside the cell" tests, which the compiler vectorises; then the wraps of that
+/// stretch, only if a grain has left the cell (a step takes few grains across a face, so most
+/// stretches have none). wrap leaves a grain inside the cell as it is: the same bits as a wrap
+/// after every grain's move, without its branches in the hot loop.
+inline void drift_block(Particles& grains, const LeesEdwardsCell& cell, double dt, double y_scale,
+                        std::size_t a0, std::size_t a1) {
+  constexpr std::size_t stretch = 64;
+  // Locals: stores through the grains' arrays (double) could alias the cell's members and force
+  // their reload at every grain, which keeps the loop scalar. The flag is an int: an or of bools
+  // is not vectorised.
+  const double gain = cell.shear_rate() * (y_scale - 1.0), old_centre = 0.5 * cell.L2() / y_scale;
+  const double L1 = cell.L1(), L2 = cell.L2(), L3 = cell.L3();
+  Vec3* r = grains.position.data();
+  Vec3* v = grains.velocity.data();
+  for (std::size_t s0 = a0; s0 < a1; s0 += stretch) {
+    const std::size_t s1 = s0 + stretch < a1 ? s0 + stretch : a1;
+    int outside = 0;
+    for (std::size_t a = s0; a < s1; ++a) {
+      Vec3 x = r[a] + dt * v[a];
+      v[a].x += gain * (x.y - old_centre);
+      x.y *= y_scale;
+      r[a] = x;
+      outside |= (x.x < 0.0) | (x.x >= L1) | (x.y < 0.0) | (x.y >= L2) | (x.z < 0.0) | (x.z >= L3);
+    }
+    if (outside)
+      for (std::size_t a = s0; a < s1; ++a) cell.wrap(r[a], v[a]);
   }
-  Vec3* r;
-  Vec3* v;
-  LeesEdwardsCell box;
-  double dt, y_scale, profile_gain, old_centre;
-};
+}
 
 inline void drift(Particles& grains, const LeesEdwardsCell& cell, double dt, double y_scale,
                   int threads = 1) {
-  for_each_grain(grains.size(), threads, Drift(grains, cell, dt, y_scale));
+  for_each_block(grains.size(), threads,
+                 [&](std::size_t a0, std::size_t a1) { drift_block(grains, cell, dt, y_scale, a0, a1); });
 }
 
 inline void clear_forces(Particles& grains) {

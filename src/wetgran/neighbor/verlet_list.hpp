@@ -41,22 +41,13 @@ class VerletList {
   /// returns the largest single-step displacement of any grain, NaN if any is NaN (a blow-up
   /// diagnostic: fastest_grain says which grain). Also keeps the largest displacement since the
   /// build, for needs_rebuild. Any thread count gives the same result.
-  double track(const Particles& grains, const LeesEdwardsCell& cell, double dt, int threads = 1) {
-    return track(grains, cell, dt, threads, [](std::size_t) {});
-  }
-  /// The same, with before_each(a) done to grain a just before its displacement is taken, in the
-  /// same loop (Simulation::step passes the drift). `cell` must be the cell after before_each has
-  /// run on every grain.
-  template <class BeforeEach>
-  double track(const Particles& grains, const LeesEdwardsCell& cell, double dt, int threads,
-               const BeforeEach& before_each);
+  double track(const Particles& grains, const LeesEdwardsCell& cell, double dt, int threads = 1);
   /// track() inside a parallel region of at most `threads` threads that the caller runs:
   /// start_tracking(threads) before it, track_block(...) by each thread t on its grains [a0, a1)
   /// (the blocks covering every grain once), finish_tracking() after it for the largest step.
   void start_tracking(int threads) { largest_.assign(static_cast<std::size_t>(threads < 1 ? 1 : threads), Largest{}); }
-  template <class BeforeEach>
   void track_block(const Particles& grains, const LeesEdwardsCell& cell, double dt, std::size_t a0,
-                   std::size_t a1, std::size_t t, const BeforeEach& before_each);
+                   std::size_t a1, std::size_t t);
   double finish_tracking() { return combine_tracking(); }
   /// The grain whose step, as track() took it with these grains and cell, is the largest (the
   /// first such), or the first whose step is NaN. A second pass, for the rare blow-up report:
@@ -113,9 +104,8 @@ inline Vec3 non_affine_step(const Vec3& velocity, const Vec3& position, double g
   return Vec3{(velocity.x - gammadot * (position.y - centre)) * dt, velocity.y * dt, velocity.z * dt};
 }
 
-template <class BeforeEach>
-void VerletList::track_block(const Particles& grains, const LeesEdwardsCell& cell, double dt, std::size_t a0,
-                             std::size_t a1, std::size_t t, const BeforeEach& before_each) {
+inline void VerletList::track_block(const Particles& grains, const LeesEdwardsCell& cell, double dt,
+                                    std::size_t a0, std::size_t a1, std::size_t t) {
   const double gammadot = cell.shear_rate();
   const double centre = 0.5 * cell.L2();
   // The maxima are taken on the bits: for doubles >= 0 (squares) their order as unsigned
@@ -127,7 +117,6 @@ void VerletList::track_block(const Particles& grains, const LeesEdwardsCell& cel
   const Vec3* position = grains.position.data();
   Vec3* displacement = displacement_.data();
   for (std::size_t a = a0; a < a1; ++a) {
-    before_each(a);
     const Vec3 step = non_affine_step(velocity[a], position[a], gammadot, centre, dt);
     displacement[a] += step;
     step2 = std::max(step2, std::bit_cast<std::uint64_t>(norm2(step)));
@@ -136,9 +125,7 @@ void VerletList::track_block(const Particles& grains, const LeesEdwardsCell& cel
   largest_[t] = Largest{std::bit_cast<double>(step2), std::bit_cast<double>(displacement2)};
 }
 
-template <class BeforeEach>
-double VerletList::track(const Particles& grains, const LeesEdwardsCell& cell, double dt, int threads,
-                         const BeforeEach& before_each) {
+inline double VerletList::track(const Particles& grains, const LeesEdwardsCell& cell, double dt, int threads) {
   const std::size_t n = grains.size();
   const int T = threads < 1 ? 1 : threads;
   start_tracking(T);  // a member: no allocation in the step
@@ -146,7 +133,7 @@ double VerletList::track(const Particles& grains, const LeesEdwardsCell& cell, d
   {
     const int t = T > 1 ? omp_get_thread_num() : 0;
     const int team = T > 1 ? omp_get_num_threads() : 1;  // the team granted may be smaller than T
-    track_block(grains, cell, dt, n * t / team, n * (t + 1) / team, static_cast<std::size_t>(t), before_each);
+    track_block(grains, cell, dt, n * t / team, n * (t + 1) / team, static_cast<std::size_t>(t));
   }
   return finish_tracking();
 }
