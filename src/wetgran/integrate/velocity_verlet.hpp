@@ -21,11 +21,11 @@ inline void kick_block(Particles& grains, double half_dt, std::size_t a0, std::s
   }
 }
 
-/// sum of v_2^2 over grains [a0, a1): the kinetic part of sigma_22 for the servo. A loop of its
-/// own: fused into the kick's, neither vectorises. Summed in 8 partial sums (grain a into sum
-/// (a - a0) mod 8), added pairwise at the end: the compiler keeps them in vector registers, where
-/// a single running sum would wait for the previous addition at every grain. A fixed order, the
-/// same on every machine; it differs from the sum in grain order by round-off only.
+/// sum of v_2^2 over grains [a0, a1): the kinetic part of sigma_22 for the servo. Summed in 8
+/// partial sums (grain a into sum (a - a0) mod 8), added pairwise at the end: the compiler keeps
+/// them in vector registers, where a single running sum would wait for the previous addition at
+/// every grain. A fixed order, the same on every machine; it differs from the sum in grain order
+/// by round-off only.
 inline double sum_v2_squared(const Particles& grains, std::size_t a0, std::size_t a1) {
   constexpr std::size_t lanes = 8;
   const Vec3* v = grains.velocity.data();

@@ -125,12 +125,12 @@ void pair_forces_range(const PairLoopInput& in, const Law& law, const LeesEdward
   // Every pair of the stretch: nearest-image separation, its square and the image crossed.
   int sep_image[stretch];
   double sep_x[stretch], sep_y[stretch], sep_z[stretch], sep_dist2[stretch];
+  double sep_dist[stretch];  // wet only: the distance itself
   // The pairs in range (their slots in the stretch) and those that just left the range.
   std::uint8_t near_slot[stretch];
   // Of the pairs in range (their places in near_slot): those touching and those apart.
   std::uint8_t touching_near[stretch], apart_near[stretch];
   std::uint32_t leaving_pair[stretch];
-  double near_dist[stretch];
   // Distant bridges of a stretch: their capillary forces are evaluated in one loop, like the
   // contacts, then added in pair order, before the contacts' forces, as if added one by one.
   std::uint32_t bridge_pair[stretch], bridge_i[stretch], bridge_j[stretch];
@@ -178,10 +178,13 @@ void pair_forces_range(const PairLoopInput& in, const Law& law, const LeesEdward
       normal_elastic[k] = normal_viscous[k] = capillary[k] = 0.0;
     }
     // Wet: many pairs in range are not touching (bridges, gaps below D0), and one vectorised loop
-    // of square roots pays. Dry: only contacts need a root, taken in the batch below; the touch
-    // test on the squared distance (touch2) decides exactly as h <= 0 would.
+    // of square roots pays. It runs over the whole stretch: over the pairs in range alone,
+    // through their slots, GCC vectorises it only for a stretch whose 64 pairs are all in range
+    // and leaves every other stretch to scalar roots (seen in perf: 10 % of the wet pair loop).
+    // Dry: only contacts need a root, taken in the batch below; the touch test on the squared
+    // distance (touch2) decides exactly as h <= 0 would.
     if constexpr (wet)
-      for (std::size_t q = 0; q < n_near; ++q) near_dist[q] = std::sqrt(sep_dist2[near_slot[q]]);
+      for (std::size_t s = 0; s < m; ++s) sep_dist[s] = std::sqrt(sep_dist2[s]);
     // 2. The pairs in range, split without a branch into contacts and pairs apart (wet, they
     //    are about as many and interleaved at random: a branch on the touch test was
     //    mispredicted often). Only pairs apart can end a contact or a bridge (a touching pair is
@@ -222,7 +225,7 @@ void pair_forces_range(const PairLoopInput& in, const Law& law, const LeesEdward
       batch.dx[c] = d.x;
       batch.dy[c] = d.y;
       batch.dz[c] = d.z;
-      batch.dist[c] = wet ? near_dist[q] : sep_dist2[s];  // dry: squared, rooted below
+      batch.dist[c] = wet ? sep_dist[s] : sep_dist2[s];  // dry: squared, rooted below
       batch.dvx[c] = dv.x;
       batch.dvy[c] = dv.y;
       batch.dvz[c] = dv.z;
@@ -251,7 +254,7 @@ void pair_forces_range(const PairLoopInput& in, const Law& law, const LeesEdward
         flags &= static_cast<std::uint8_t>(~PairFlag::touching);
       }
       if constexpr (wet) {
-        const double dist = near_dist[q];
+        const double dist = sep_dist[s];
         const double h = dist - a;
         const bool was_bridged = flags & PairFlag::bridged;
         const bool bridged = bridge_rule.bridged_after(was_bridged, h);

@@ -15,21 +15,6 @@ namespace wetgran {
 /// First grain of block t of T, for n grains.
 constexpr std::size_t block_begin(std::size_t n, std::size_t t, std::size_t T) { return n * t / T; }
 
-/// body(a) for every grain a < n. The serial path is a plain loop, which the compiler vectorises
-/// (an OpenMP region with a false `if` clause would not be).
-template <class Body>
-void for_each_grain(std::size_t n, int threads, Body&& body) {
-  if (threads <= 1) {
-    for (std::size_t a = 0; a < n; ++a) body(a);
-    return;
-  }
-#pragma omp parallel num_threads(threads)
-  {
-    const auto t = static_cast<std::size_t>(omp_get_thread_num()), T = static_cast<std::size_t>(omp_get_num_threads());
-    for (std::size_t a = block_begin(n, t, T); a < block_begin(n, t + 1, T); ++a) body(a);
-  }
-}
-
 /// body(a0, a1) once for each block of grains [a0, a1), each on its thread (on 1 thread:
 /// body(0, n)).
 template <class Body>
