@@ -12,6 +12,7 @@
 #include "wetgran/interact/capillary_laws.hpp"
 #include "wetgran/interact/contact_batch.hpp"
 #include "wetgran/interact/hertz_mindlin.hpp"
+#include "wetgran/interact/stretch_selection.hpp"
 #include "wetgran/state/interaction_events.hpp"
 #include "wetgran/state/pair_store.hpp"
 #include "wetgran/state/particles.hpp"
@@ -124,13 +125,13 @@ void pair_forces_range(const PairLoopInput& in, const Law& law, const LeesEdward
   static_assert(stretch <= 256, "slots of a stretch are kept in bytes");
   // Every pair of the stretch: nearest-image separation, its square and the image crossed.
   int sep_image[stretch];
-  double sep_x[stretch], sep_y[stretch], sep_z[stretch], sep_dist2[stretch];
+  double sep_x[stretch], sep_y[stretch], sep_z[stretch];
+  double sep_dist2[stretch] = {};  // read in whole vectors of 16 past a short last stretch
   double sep_dist[stretch];  // wet only: the distance itself
-  // The pairs in range (their slots in the stretch) and those that just left the range.
-  std::uint8_t near_slot[stretch];
-  // Of the pairs in range (their places in near_slot): those touching and those apart.
-  std::uint8_t touching_near[stretch], apart_near[stretch];
-  std::uint32_t leaving_pair[stretch];
+  // The slots of the pairs touching and of those in range apart; the pairs that just left the
+  // range (select_stretch).
+  std::uint8_t touching_slot[stretch + stretch_selection_spare], apart_slot[stretch + stretch_selection_spare];
+  std::uint32_t leaving_pair[stretch + stretch_selection_spare];
   // Distant bridges of a stretch: their capillary forces are evaluated in one loop, like the
   // contacts, then added in pair order, before the contacts' forces, as if added one by one.
   std::uint32_t bridge_pair[stretch], bridge_i[stretch], bridge_j[stretch];
@@ -151,18 +152,16 @@ void pair_forces_range(const PairLoopInput& in, const Law& law, const LeesEdward
       sep_dist2[s] = norm2(d);
       sep_image[s] = image_y;
     }
-    //    Most listed pairs are out of range and interleaved at random with the others: they are
-    //    dropped without a branch (the slot is overwritten), so that the test costs no
-    //    mispredictions. Pairs that just left the range are listed the same way.
-    std::size_t n_near = 0, n_leaving = 0;
-    for (std::size_t s = 0; s < m; ++s) {
-      const std::size_t k = k0 + s;
-      near_slot[n_near] = static_cast<std::uint8_t>(s);
-      const bool in_range = sep_dist2[s] <= range2;
-      n_near += in_range;
-      leaving_pair[n_leaving] = static_cast<std::uint32_t>(k);
-      n_leaving += !in_range & (pflags[k] != 0);
-    }
+    // 2. The pairs split, without branches, into contacts, pairs in range apart, and pairs that
+    //    just left the range (stretch_selection.hpp). Most listed pairs are out of range, and
+    //    wet, contacts and pairs apart are about as many, all interleaved at random. Only pairs
+    //    apart can end a contact or a bridge (a touching pair is always bridged: MODEL.md 3.2, a
+    //    bridge forms on touching and breaks only beyond D0 >= 0), so the ends are still listed
+    //    in pair order.
+    const StretchSelection selected =
+        select_stretch(sep_dist2, pflags + k0, m, range2, touch2, static_cast<std::uint32_t>(k0), touching_slot,
+                       apart_slot, leaving_pair);
+    const std::size_t n_leaving = selected.leaving, n_apart = selected.apart;
     for (std::size_t q = 0; q < n_leaving; ++q) {  // these just left the range: close what they carried
       const std::size_t k = leaving_pair[q];
       const std::uint8_t flags = pflags[k];
@@ -185,23 +184,10 @@ void pair_forces_range(const PairLoopInput& in, const Law& law, const LeesEdward
     // distance (touch2) decides exactly as h <= 0 would.
     if constexpr (wet)
       for (std::size_t s = 0; s < m; ++s) sep_dist[s] = std::sqrt(sep_dist2[s]);
-    // 2. The pairs in range, split without a branch into contacts and pairs apart (wet, they
-    //    are about as many and interleaved at random: a branch on the touch test was
-    //    mispredicted often). Only pairs apart can end a contact or a bridge (a touching pair is
-    //    always bridged: MODEL.md 3.2, a bridge forms on touching and breaks only beyond D0 >= 0),
-    //    so the ends are still listed in pair order.
-    std::size_t n_touching = 0, n_apart = 0;
-    for (std::size_t q = 0; q < n_near; ++q) {
-      const bool touching = sep_dist2[near_slot[q]] <= touch2;
-      touching_near[n_touching] = static_cast<std::uint8_t>(q);
-      apart_near[n_apart] = static_cast<std::uint8_t>(q);
-      n_touching += touching;
-      n_apart += !touching;
-    }
     //    Contacts: their books, and the batch gathered.
-    const std::size_t nc = n_touching;
+    const std::size_t nc = selected.touching;
     for (std::size_t c = 0; c < nc; ++c) {
-      const std::size_t q = touching_near[c], s = near_slot[q], k = k0 + s;
+      const std::size_t s = touching_slot[c], k = k0 + s;
       const std::uint32_t i = pi[k], j = pj[k];
       const int image_y = sep_image[s];
       const Vec3 d{sep_x[s], sep_y[s], sep_z[s]};
@@ -242,7 +228,7 @@ void pair_forces_range(const PairLoopInput& in, const Law& law, const LeesEdward
     //    Pairs apart: contacts that ended, bridges that formed, held or broke, distant bridges.
     std::size_t nb = 0;
     for (std::size_t u = 0; u < n_apart; ++u) {
-      const std::size_t q = apart_near[u], s = near_slot[q], k = k0 + s;
+      const std::size_t s = apart_slot[u], k = k0 + s;
       const std::uint32_t i = pi[k], j = pj[k];
       std::uint8_t flags = pflags[k];
       if (flags & PairFlag::touching) {
