@@ -9,6 +9,7 @@
 #include <limits>
 #include <random>
 
+#include "support/random_grains.hpp"
 #include "wetgran/integrate/velocity_verlet.hpp"
 
 using namespace wetgran;
@@ -24,14 +25,7 @@ LeesEdwardsCell sheared_cell() {
 
 /// Grains spread through the cell, some within one step of a face, moving fast enough to cross.
 Particles grains_near_faces(std::size_t n, const LeesEdwardsCell& cell, unsigned seed) {
-  Particles g;
-  g.resize(n);
-  std::mt19937 rng(seed);
-  std::uniform_real_distribution<double> u(0.0, 1.0), v(-2.0, 2.0);
-  for (std::size_t a = 0; a < n; ++a) {
-    g.position[a] = Vec3{u(rng) * cell.L1(), u(rng) * cell.L2(), u(rng) * cell.L3()};
-    g.velocity[a] = Vec3{v(rng), v(rng), v(rng)};
-  }
+  Particles g = wetgran::testing::random_moving_grains(n, cell, seed, 2.0);
   // One grain of each kind at its face, in different stretches of 64.
   g.position[5] = Vec3{cell.L1() - 1e-4, 1.0, 1.0};     // leaves through +1
   g.velocity[5] = Vec3{1.0, 0.0, 0.0};

@@ -5,32 +5,16 @@
 
 #include <algorithm>
 #include <cmath>
-#include <random>
 
+#include "support/random_grains.hpp"
 #include "wetgran/neighbor/verlet_list.hpp"
 
 using namespace wetgran;
 
-namespace {
-
-Particles random_grains(std::size_t n, const LeesEdwardsCell& cell, unsigned seed) {
-  Particles g;
-  g.resize(n);
-  std::mt19937 rng(seed);
-  std::uniform_real_distribution<double> u(0.0, 1.0), v(-1.0, 1.0);
-  for (std::size_t a = 0; a < n; ++a) {
-    g.position[a] = Vec3{u(rng) * cell.L1(), u(rng) * cell.L2(), u(rng) * cell.L3()};
-    g.velocity[a] = Vec3{v(rng), v(rng), v(rng)};
-  }
-  return g;
-}
-
-}  // namespace
-
 TEST(VerletTrack, AnyThreadCountFindsTheSameFastestGrainAndRebuildDecision) {
   LeesEdwardsCell cell(10.0, 10.0, 10.0);
   cell.set_shear_rate(0.1);
-  const Particles grains = random_grains(1001, cell, 3);
+  const Particles grains = wetgran::testing::random_moving_grains(1001, cell, 3);
   VerletList one(1.0, 0.1), two(1.0, 0.1);
   PairStore pairs_one, pairs_two;
   one.build(grains, cell, 0.0, pairs_one);
@@ -59,7 +43,7 @@ TEST(VerletTrack, AnyThreadCountFindsTheSameFastestGrainAndRebuildDecision) {
 TEST(VerletTrack, NaNVelocityIsReportedWithItsGrainOnAnyThreadCount) {
   LeesEdwardsCell cell(10.0, 10.0, 10.0);
   for (std::size_t victim : {std::size_t{0}, std::size_t{500}, std::size_t{1000}}) {
-    Particles grains = random_grains(1001, cell, 5);
+    Particles grains = wetgran::testing::random_moving_grains(1001, cell, 5);
     grains.velocity[victim].y = std::nan("");
     for (int threads : {1, 2}) {
       VerletList list(1.0, 0.1);
