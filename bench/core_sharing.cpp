@@ -8,10 +8,15 @@
 //   fill each other's idle ports: each runs at about full speed. A CPU shared in time: half.
 // The file is compiled without auto-vectorisation (bench/CMakeLists.txt): vector chains would
 // change which of the two bounds a kernel hits from one -march to another.
+// A third figure is what a 2-thread step pays for every cache line that both threads use (the
+// grains at the blocks' interface, the deferred force shares): the time for one line to move
+// from one CPU to the other, from a ping-pong of one atomic between two threads. On a VM it
+// depends on where the host placed the two vCPUs (one core, one die, two dies).
 #include <fmt/format.h>
 
 #include <algorithm>
 #include <array>
+#include <atomic>
 #include <chrono>
 #include <cstdint>
 #include <thread>
@@ -66,6 +71,36 @@ std::pair<double, double> alone_and_together(Kernel kernel) {
   return {alone, together};
 }
 
+/// Nanoseconds for a cache line to move from one thread's CPU to the other's: the best of 3
+/// rounds of `volleys` round trips of a counter, each a write by one thread that the other waits
+/// for, so two moves of the line.
+double line_transfer_ns(long volleys) {
+  struct alignas(64) Line {
+    std::atomic<long> ball{0};
+  };
+  double best = 1e300;
+  for (int round = 0; round < 3; ++round) {
+    Line line;
+    std::thread other([&] {
+      for (long n = 0; n < volleys; ++n) {
+        while (line.ball.load(std::memory_order_acquire) != 2 * n + 1) {
+        }
+        line.ball.store(2 * n + 2, std::memory_order_release);
+      }
+    });
+    const auto t0 = Clock::now();
+    for (long n = 0; n < volleys; ++n) {
+      line.ball.store(2 * n + 1, std::memory_order_release);
+      while (line.ball.load(std::memory_order_acquire) != 2 * n + 2) {
+      }
+    }
+    const double seconds = std::chrono::duration<double>(Clock::now() - t0).count();
+    other.join();
+    best = std::min(best, seconds / (2.0 * static_cast<double>(volleys)) * 1e9);
+  }
+  return best;
+}
+
 }  // namespace
 
 int main() {
@@ -74,6 +109,7 @@ int main() {
       alone_and_together([](int seed) { return xorshift_chains<8>(static_cast<std::uint64_t>(seed), 30'000'000); });
   const auto [latency_alone, latency_together] =
       alone_and_together([](int seed) { return xorshift_chains<1>(static_cast<std::uint64_t>(seed), 60'000'000); });
+  const double transfer_ns = line_transfer_ns(100'000);
   const double throughput_slowdown = throughput_together / throughput_alone;
   const double latency_slowdown = latency_together / latency_alone;
   const char* verdict = throughput_slowdown < 1.3 ? "separate cores"
@@ -81,6 +117,6 @@ int main() {
                                                   : "one CPU shared in time";
   fmt::print(
       "{{\"hardware_threads\": {}, \"throughput_slowdown\": {:.3f}, \"latency_slowdown\": {:.3f}, "
-      "\"two_threads\": \"{}\"}}\n",
-      std::thread::hardware_concurrency(), throughput_slowdown, latency_slowdown, verdict);
+      "\"two_threads\": \"{}\", \"line_transfer_ns\": {:.0f}}}\n",
+      std::thread::hardware_concurrency(), throughput_slowdown, latency_slowdown, verdict, transfer_ns);
 }
