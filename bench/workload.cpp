@@ -1,6 +1,7 @@
 // The standard workloads of docs/performance.md (dry, wet, large), timed the way a user runs
-// them: the whole step (neighbour search, forces, integration, servo) plus observers at their
-// default interval, from a steady sheared state. Prints one JSON line.
+// them: the whole step (neighbour search, forces, integration, servo) plus every observer of the
+// default [measure] at the default interval, as `wetgran run` samples them, from a steady sheared
+// state. Prints one JSON line.
 //   wetgran_workload --workload dry|wet|large [--steps 20000] [--threads 1] [--cache DIR] [--skin 0.1]
 #include <CLI/CLI.hpp>
 #include <fmt/format.h>
@@ -11,7 +12,7 @@
 #include "wetgran/engine/packing.hpp"
 #include "wetgran/engine/simulation.hpp"
 #include "wetgran/io/checkpoint.hpp"
-#include "wetgran/measure/time_series_row.hpp"
+#include "wetgran/measure/observer_set.hpp"
 
 using namespace wetgran;
 namespace fs = std::filesystem;
@@ -61,6 +62,11 @@ int main(int argc, char** argv) {
   SimulationOptions options;
   options.threads = threads;
   Simulation sim(p, std::move(state), options);
+  // As `wetgran run` does with the default [measure]: the pair loop records the ends of contacts
+  // and bridges for the lifetimes, and every observer samples at output.every.
+  ObserverSet observers(p);
+  sim.events().enabled = p.measure.lifetimes;
+  long row = 0;
   const double every = p.output.every;
   long samples = static_cast<long>(sim.strain() / every) + 1;
   const long builds_before = sim.verlet_list().builds();  // the count goes on from the checkpoint
@@ -70,7 +76,7 @@ int main(int argc, char** argv) {
     const bool sampled = sim.strain_after_step() >= samples * every;
     sim.step(sampled ? ForceParts::record : ForceParts::skip);
     if (sampled) {
-      (void)observe_row(sim, p.measure);
+      (void)observers.sample(sim, row++, sim.events().ended);
       ++samples;
     }
   }
@@ -79,8 +85,9 @@ int main(int argc, char** argv) {
   fmt::print(
       "{{\"workload\": \"{}\", \"N\": {}, \"threads\": {}, \"steps\": {}, \"seconds\": {:.4f}, "
       "\"particle_steps_per_second\": {:.4g}, \"skin\": {}, \"pairs\": {}, \"builds\": {}, "
-      "\"fraction\": {{\"neighbor\": {:.3f}, \"pairs\": {:.3f}, \"integrate\": {:.3f}, \"other\": {:.3f}}}}}\n",
+      "\"fraction\": {{\"neighbor\": {:.3f}, \"pairs\": {:.3f}, \"integrate\": {:.3f}, \"observers\": {:.3f}, "
+      "\"other\": {:.3f}}}, \"samples\": {}}}\n",
       workload, p.system.N, threads, steps, seconds, static_cast<double>(p.system.N) * steps / seconds,
       skin, sim.pairs().size(), sim.verlet_list().builds() - builds_before, t.neighbor / seconds, t.pairs / seconds, t.integrate / seconds,
-      1.0 - (t.neighbor + t.pairs + t.integrate) / seconds);
+      observers.cost().total() / seconds, 1.0 - (t.neighbor + t.pairs + t.integrate + observers.cost().total()) / seconds, row);
 }
