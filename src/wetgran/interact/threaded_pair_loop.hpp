@@ -63,10 +63,11 @@ class ThreadedPairLoop {
       block_work(std::size_t{0}, n_grains, std::size_t{0});
       return;
     }
-    deferred_.resize(static_cast<std::size_t>(T));
-    ended_.resize(static_cast<std::size_t>(T));
-    for (auto& e : ended_) e.clear();
-    partial_.assign(static_cast<std::size_t>(T), PairLoopResult{});
+    own_.resize(static_cast<std::size_t>(T));
+    for (ThreadOwn& o : own_) {
+      o.ended.clear();
+      o.partial = PairLoopResult{};
+    }
 #pragma omp parallel num_threads(T)
     {
       // The team OpenMP granted (fewer than T under OMP_THREAD_LIMIT or OMP_DYNAMIC): all the work
@@ -78,13 +79,14 @@ class ThreadedPairLoop {
       const std::size_t g0 = pair_block_begin(pairs, n_grains, t, team);
       const std::size_t g1 = pair_block_begin(pairs, n_grains, t + 1, team);
       for (std::size_t a = g0; a < g1; ++a) grains.force[a] = grains.torque[a] = Vec3{};
-      deferred_[t].clear();
+      ThreadOwn& own = own_[t];
+      own.deferred.clear();
       pair_forces_range<Law, true>(in, law, cell, grains, pairs, begin, end, grains.force.data(), grains.torque.data(),
-                        events.enabled ? &ended_[t] : nullptr, partial_[t],
-                        ForeignGrains{static_cast<std::uint32_t>(g1), &deferred_[t]});
+                        events.enabled ? &own.ended : nullptr, own.partial,
+                        ForeignGrains{static_cast<std::uint32_t>(g1), &own.deferred});
 #pragma omp barrier
       for (std::size_t u = 0; u < t; ++u)
-        for (const DeferredForce& d : deferred_[u])
+        for (const DeferredForce& d : own_[u].deferred)
           if (d.grain >= g0 && d.grain < g1) {
             grains.force[d.grain] -= d.force;
             grains.torque[d.grain] += d.torque;
@@ -94,20 +96,26 @@ class ThreadedPairLoop {
     result = PairLoopResult{};
     for (std::size_t t = 0; t < static_cast<std::size_t>(T); ++t) {
       for (int p = 0; p < 3; ++p)
-        for (int q = 0; q < 3; ++q) result.virial[p][q] += partial_[t].virial[p][q];
-      if (partial_[t].largest_deflection > result.largest_deflection) {
-        result.largest_deflection = partial_[t].largest_deflection;
-        result.deepest_pair = partial_[t].deepest_pair;
+        for (int q = 0; q < 3; ++q) result.virial[p][q] += own_[t].partial.virial[p][q];
+      if (own_[t].partial.largest_deflection > result.largest_deflection) {
+        result.largest_deflection = own_[t].partial.largest_deflection;
+        result.deepest_pair = own_[t].partial.deepest_pair;
       }
-      if (events.enabled) events.ended.insert(events.ended.end(), ended_[t].begin(), ended_[t].end());
+      if (events.enabled) events.ended.insert(events.ended.end(), own_[t].ended.begin(), own_[t].ended.end());
     }
   }
 
  private:
   int threads_;
-  std::vector<std::vector<DeferredForce>> deferred_;  ///< per thread, shares on later blocks' grains
-  std::vector<std::vector<InteractionEnd>> ended_;
-  std::vector<PairLoopResult> partial_;
+  /// What one thread writes during the loop, on cache lines of its own: the vectors' ends move
+  /// at every push_back (hundreds of deferred shares a step), and adjacent vectors of two
+  /// threads on one line would send it from core to core at every push.
+  struct alignas(64) ThreadOwn {
+    std::vector<DeferredForce> deferred;  ///< shares on later blocks' grains
+    std::vector<InteractionEnd> ended;    ///< contact and bridge ends
+    PairLoopResult partial;
+  };
+  std::vector<ThreadOwn> own_;
 };
 
 }  // namespace wetgran
