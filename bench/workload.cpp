@@ -82,12 +82,17 @@ int main(int argc, char** argv) {
   }
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   const auto& t = sim.timers();
+  const ObserverCost& cost = observers.cost();  // each observer's share of the step, as fractions
   fmt::print(
       "{{\"workload\": \"{}\", \"N\": {}, \"threads\": {}, \"steps\": {}, \"seconds\": {:.4f}, "
       "\"particle_steps_per_second\": {:.4g}, \"skin\": {}, \"pairs\": {}, \"builds\": {}, "
       "\"fraction\": {{\"neighbor\": {:.3f}, \"pairs\": {:.3f}, \"integrate\": {:.3f}, \"observers\": {:.3f}, "
-      "\"other\": {:.3f}}}, \"samples\": {}}}\n",
+      "\"other\": {:.3f}}}, \"samples\": {}, "
+      "\"observer_fraction\": {{\"time_series\": {:.4f}, \"stress_parts\": {:.4f}, \"coordination\": {:.4f}, "
+      "\"profiles\": {:.4f}, \"distributions\": {:.4f}, \"lifetimes\": {:.4f}, \"clusters\": {:.4f}}}}}\n",
       workload, p.system.N, threads, steps, seconds, static_cast<double>(p.system.N) * steps / seconds,
       skin, sim.pairs().size(), sim.verlet_list().builds() - builds_before, t.neighbor / seconds, t.pairs / seconds, t.integrate / seconds,
-      observers.cost().total() / seconds, 1.0 - (t.neighbor + t.pairs + t.integrate + observers.cost().total()) / seconds, row);
+      cost.total() / seconds, 1.0 - (t.neighbor + t.pairs + t.integrate + cost.total()) / seconds, row,
+      cost.time_series / seconds, cost.stress_parts / seconds, cost.coordination / seconds, cost.profiles / seconds,
+      cost.distributions / seconds, cost.lifetimes / seconds, cost.clusters / seconds);
 }

@@ -52,6 +52,25 @@ TEST(MeasureCoordinationCurve, NonDecreasingAndContactsAtZero) {
   EXPECT_DOUBLE_EQ(z[0], 2.0 * static_cast<double>(contacts) / static_cast<double>(N));
 }
 
+TEST(MeasureCoordinationCurve, AnyGridOrderAndGapsOnTheGridPoints) {
+  // A grid out of order, with a repeated point and a point below every gap; gaps that fall exactly
+  // on grid points count there (<=), as in a brute-force count.
+  const std::vector<double> h{0.1, -0.5, 0.0, 0.1, 0.02, 0.2};
+  std::vector<double> gaps{0.1, 0.0, 0.02, 0.2, -0.01, 0.1 + 1e-17, 0.2000000001, 0.05, 0.0};
+  std::mt19937_64 rng(3);
+  for (int k = 0; k < 200; ++k) gaps.push_back(-0.02 + 0.25 * static_cast<double>(rng() >> 11) * 0x1.0p-53);
+  const std::size_t N = 150;
+  const std::vector<double> z = coordination_curve(gaps, N, h);
+  ASSERT_EQ(z.size(), h.size());
+  for (std::size_t k = 0; k < h.size(); ++k) {
+    std::size_t within = 0;
+    for (double g : gaps) within += (g <= h[k]);
+    EXPECT_EQ(z[k], 2.0 * static_cast<double>(within) / static_cast<double>(N)) << "h = " << h[k];
+  }
+  EXPECT_EQ(z[1], 0.0) << "no gap at or below -0.5";
+  EXPECT_EQ(z[0], z[3]) << "the repeated point";
+}
+
 TEST(MeasureCoordinationCurve, RejectsBadInput) {
   const std::vector<double> h{0.0};
   const std::vector<double> gaps{0.1, std::nan("")};

@@ -11,6 +11,7 @@
 #include "wetgran/io/binary_file.hpp"
 #include "wetgran/io/observer_state.hpp"
 #include "wetgran/measure/observer_set.hpp"
+#include "support/random_grains.hpp"
 
 namespace wetgran {
 namespace {
@@ -29,7 +30,7 @@ SimulationParameters scripted_parameters(std::size_t N) {
 }
 
 Simulation scripted(const SimulationParameters& p, Particles grains, LeesEdwardsCell cell, PairStore pairs,
-                    long steps = 0) {
+                    long steps = 0, int threads = 1) {
   cell.set_shear_rate(p.shear.I);
   SimulationState s;
   s.tracking.displacement.resize(grains.size());
@@ -37,7 +38,9 @@ Simulation scripted(const SimulationParameters& p, Particles grains, LeesEdwards
   s.cell = cell;
   s.pairs = std::move(pairs);
   s.steps = steps;
-  return Simulation(p, std::move(s), SimulationOptions{false});
+  SimulationOptions options{false};
+  options.threads = threads;
+  return Simulation(p, std::move(s), options);
 }
 
 /// Pairs (2k, 2k+1) far apart from each other in a 12^3 cell, pair k along x with gap gaps[k].
@@ -86,6 +89,32 @@ TEST(ObserverScripted, CoordinationCurveAndNearNeighbourRatio) {
   EXPECT_DOUBLE_EQ(z_at(0.03), 0.4);
   EXPECT_DOUBLE_EQ(z_at(0.1), 0.6);
   EXPECT_DOUBLE_EQ(z_at(0.2), 0.8) << "0.3 is beyond the grid";
+}
+
+TEST(ObserverScripted, CoordinationSearchOnTheRunsThreadsFindsTheOneThreadGaps) {
+  // 900 grains at random in a 12^3 cell: the search of radius 1.2 has 10 bins a side, and its
+  // 2-thread path splits the grains into two blocks whose lists are joined.
+  const LeesEdwardsCell cell(12.0, 12.0, 12.0);
+  const Particles grains = testing::random_moving_grains(900, cell, 7);
+  const SimulationParameters p = scripted_parameters(grains.size());
+  std::vector<std::vector<double>> rows;
+  std::vector<CoordinationResult> results;
+  for (int threads : {1, 2}) {
+    const Simulation sim = scripted(p, grains, cell, PairStore{}, 0, threads);
+    ASSERT_EQ(sim.threads(), threads);
+    CoordinationObserver o(0.1, SteadyWindowRule::fixed(0.0));
+    rows.emplace_back();
+    o.sample(sim, 0, rows.back());
+    results.push_back(o.result(0));
+  }
+  EXPECT_EQ(rows[0], rows[1]);
+  ASSERT_EQ(results[0].z.size(), results[1].z.size());
+  for (std::size_t k = 0; k < results[0].z.size(); ++k)
+    EXPECT_EQ(results[0].z[k].mean, results[1].z[k].mean) << "h = " << results[0].h[k];
+  // Not an empty curve: grains placed at random overlap, ~2.2 neighbours each at gap <= 0 and
+  // ~3.8 at gap <= 0.2 a (number density 900 / 12^3 times the volumes of spheres of radius 1, 1.2).
+  EXPECT_GT(results[0].z.front().mean, 0.0);
+  EXPECT_GT(results[0].z.back().mean, results[0].z.front().mean);
 }
 
 TEST(ObserverScripted, ClustersOfOldBridges) {

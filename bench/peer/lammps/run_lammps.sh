@@ -17,6 +17,7 @@
 #   SEED           seed of the random initial gas (default 12345)
 #   COMPRESS       untimed compression steps (default 5000)
 #   WARMUP         untimed shear warm-up steps (default 5000)
+#   N              number of grains (default 4000, the dry workload's)
 #   KEEP_TMP=1     keep the temporary run directory (its path goes to stderr)
 #
 # Output (stdout, one line):
@@ -58,6 +59,8 @@ MPIRUN=${MPIRUN:-mpirun}
 SEED=${SEED:-12345}
 COMPRESS=${COMPRESS:-5000}
 WARMUP=${WARMUP:-5000}
+N=${N:-4000}
+[[ $N =~ ^[1-9][0-9]*$ ]] || { echo "N must be a positive integer" >&2; exit 2; }
 command -v "$LMP" >/dev/null || { echo "LAMMPS binary '$LMP' not found (apt-get install lammps)" >&2; exit 3; }
 
 help=$("$LMP" -h 2>/dev/null || true)
@@ -99,7 +102,7 @@ TIMEFORMAT='%R %U %S'
   cd "$tmp"
   "${launch[@]}" -in "$input" -log log.lammps -screen none -nocite \
     -var skin "$skin" -var steps "$steps" -var seed "$SEED" \
-    -var compress "$COMPRESS" -var warmup "$WARMUP" >"$tmp/stdout" 2>"$tmp/stderr"
+    -var compress "$COMPRESS" -var warmup "$WARMUP" -var N "$N" >"$tmp/stdout" 2>"$tmp/stderr"
 ) ; } 2>"$tmp/time" || rc=$?
 read -r busy1 total1 < <(cpu_jiffies)
 load_after=$(cut -d' ' -f1 /proc/loadavg)

@@ -79,6 +79,8 @@ class Simulation {
   [[nodiscard]] const InteractionModel& model() const { return model_; }
   [[nodiscard]] const VerletList& verlet_list() const { return verlet_; }
   [[nodiscard]] double dt() const { return dt_; }
+  /// Threads of the step (SimulationOptions): observers may use them between steps.
+  [[nodiscard]] int threads() const { return options_.threads; }
   [[nodiscard]] long steps() const { return steps_; }
   [[nodiscard]] double time() const { return static_cast<double>(steps_) * dt_; }
   [[nodiscard]] double strain() const { return cell_.shear_rate() * time(); }

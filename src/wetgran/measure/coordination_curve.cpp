@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numeric>
 #include <stdexcept>
 
 namespace wetgran {
@@ -18,15 +19,25 @@ std::vector<double> coordination_gap_grid(double h_max, std::size_t points) {
 std::vector<double> coordination_curve(std::span<const double> gaps, std::size_t N,
                                        std::span<const double> h) {
   if (N == 0) throw std::invalid_argument("coordination_curve: N must be positive");
-  std::vector<double> sorted(gaps.begin(), gaps.end());
-  if (std::any_of(sorted.begin(), sorted.end(), [](double g) { return std::isnan(g); }))
-    throw std::invalid_argument("coordination_curve: NaN gap");
-  std::sort(sorted.begin(), sorted.end());
+  // Each gap is counted in the first point of the sorted grid at or above it (lower_bound), so
+  // the counts summed up to point k are #{gaps <= h_k}, the contact rule h <= 0 inclusive. A
+  // search in the few grid points per gap instead of a sort of the gaps (~1 ms a sample at
+  // N = 4000, a third of the observer's cost); integer counts, so the same z as a sort gives.
+  std::vector<std::size_t> order(h.size());
+  std::iota(order.begin(), order.end(), std::size_t{0});
+  std::stable_sort(order.begin(), order.end(), [&](std::size_t p, std::size_t q) { return h[p] < h[q]; });
+  std::vector<double> sorted_h(h.size());
+  for (std::size_t k = 0; k < h.size(); ++k) sorted_h[k] = h[order[k]];
+  std::vector<std::size_t> first_at_or_above(h.size() + 1, 0);  // the last slot: beyond the grid
+  for (double g : gaps) {
+    if (std::isnan(g)) throw std::invalid_argument("coordination_curve: NaN gap");
+    ++first_at_or_above[static_cast<std::size_t>(std::lower_bound(sorted_h.begin(), sorted_h.end(), g) - sorted_h.begin())];
+  }
   std::vector<double> z(h.size());
+  std::size_t within = 0;
   for (std::size_t k = 0; k < h.size(); ++k) {
-    // upper_bound: the number of gaps <= h_k (the contact rule h <= 0 is inclusive).
-    const auto within = std::upper_bound(sorted.begin(), sorted.end(), h[k]) - sorted.begin();
-    z[k] = 2.0 * static_cast<double>(within) / static_cast<double>(N);
+    within += first_at_or_above[k];
+    z[order[k]] = 2.0 * static_cast<double>(within) / static_cast<double>(N);
   }
   return z;
 }

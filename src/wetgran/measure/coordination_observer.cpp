@@ -26,7 +26,7 @@ void CoordinationObserver::sample(const Simulation& sim, long row, std::vector<d
   const double reach = radius - a;  // gaps up to here are complete (strictly below)
   scratch_.i.clear();
   scratch_.j.clear();
-  find_pairs(g.position, cell, radius, scratch_);
+  find_pairs(g.position, cell, radius, scratch_, sim.threads());  // the same list on any count
   gaps_.clear();
   for (std::size_t k = 0; k < scratch_.i.size(); ++k)
     gaps_.push_back(norm(cell.minimum_image(g.position[scratch_.i[k]] - g.position[scratch_.j[k]])) - a);

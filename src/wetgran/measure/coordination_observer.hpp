@@ -5,8 +5,9 @@
 // (0 < h <= D0) that carry a bridge.
 //
 // The Verlet list is complete only up to the interaction range, so the gaps come from a search
-// of radius a + max(0.2 a, D0) (neighbor/cell_list.hpp find_pairs) at each sample. A cell too
-// small for that radius (min(L1, L2, L3) / 2 below it) gets NaN beyond the reachable gap.
+// of radius a + max(0.2 a, D0) (neighbor/cell_list.hpp find_pairs) at each sample, on the run's
+// threads (it was the costliest observer of a 2-thread run, run on one). A cell too small for that
+// radius (min(L1, L2, L3) / 2 below it) gets NaN beyond the reachable gap.
 #include <string>
 #include <vector>
 
