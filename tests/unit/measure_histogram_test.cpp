@@ -2,6 +2,7 @@
 // edge conventions, a uniform sample, exact merging and re-binning.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <limits>
@@ -96,6 +97,28 @@ TEST(MeasureHistogram, EdgeConventions) {
   EXPECT_THROW((void)make_histogram(std::vector<double>{1.0}), std::invalid_argument);
   EXPECT_THROW((void)make_histogram(std::vector<double>{0.0, 1.0, 1.0}), std::invalid_argument);
   EXPECT_THROW((void)make_histogram(std::vector<double>{0.0, std::nan("")}), std::invalid_argument);
+}
+
+TEST(MeasureHistogram, BinLookupIsTheBinarySearchOnEvenAndUnevenEdges) {
+  std::mt19937_64 rng(11);
+  std::vector<double> uneven{-2.0};
+  for (int k = 0; k < 300; ++k) uneven.push_back(uneven.back() + 1e-3 + 0.5 * uniform(rng) * uniform(rng) * uniform(rng));
+  for (const std::vector<double>& edges :
+       {uniform_bin_edges(-12.0, 51.0, 3150), uniform_bin_edges(0.0, 25.0, 1250), uneven}) {
+    const Histogram h = make_histogram(edges);
+    std::vector<double> samples;
+    for (int k = 0; k < 20000; ++k) samples.push_back(edges.front() + (edges.back() - edges.front()) * uniform(rng));
+    for (std::size_t k = 0; k + 1 < edges.size(); ++k) {  // every edge but the top, and its neighbours
+      samples.push_back(edges[k]);
+      samples.push_back(std::nextafter(edges[k], edges.back()));
+      if (k > 0) samples.push_back(std::nextafter(edges[k], edges.front()));
+    }
+    samples.push_back(std::nextafter(edges.back(), edges.front()));
+    for (double x : samples) {
+      const auto expected = static_cast<std::size_t>(std::upper_bound(edges.begin(), edges.end(), x) - edges.begin()) - 1;
+      ASSERT_EQ(h.bin_below_top(x), expected) << "x = " << x << ", " << edges.size() << " edges";
+    }
+  }
 }
 
 TEST(MeasureHistogram, WeightsMergeAndRebinAreExact) {

@@ -49,10 +49,28 @@ void Histogram::add(double x, double w) {
   } else if (x == edges.back()) {
     counts.back() += w;  // closed last bin
   } else {
-    // upper_bound gives the first edge > x, so x lies in [edges[b], edges[b+1]).
-    const auto it = std::upper_bound(edges.begin(), edges.end(), x);
-    counts[static_cast<std::size_t>(it - edges.begin()) - 1] += w;
+    counts[bin_below_top(x)] += w;
   }
+}
+
+std::size_t Histogram::bin_below_top(double x) const {
+  // The bin b with edges[b] <= x < edges[b+1]. First a guess from the mean bin width, checked
+  // and moved by at most one bin: for the evenly spaced edges the observers use (thousands of
+  // bins, ~10^4 samples a sample step) that is the answer without a search. Uneven edges fall
+  // back to the binary search. Either way, the same bin.
+  const std::size_t n = bins();
+  const double guess = (x - edges.front()) / (edges.back() - edges.front()) * static_cast<double>(n);
+  std::size_t b = std::min(n - 1, static_cast<std::size_t>(guess));
+  if (x < edges[b]) {
+    if (b > 0 && edges[b - 1] <= x) return b - 1;
+  } else if (x < edges[b + 1]) {
+    return b;
+  } else if (b + 2 < edges.size() && x < edges[b + 2]) {
+    return b + 1;
+  }
+  // upper_bound gives the first edge > x, so x lies in [edges[b], edges[b+1]).
+  const auto it = std::upper_bound(edges.begin(), edges.end(), x);
+  return static_cast<std::size_t>(it - edges.begin()) - 1;
 }
 
 Histogram make_histogram(std::span<const double> edges) {

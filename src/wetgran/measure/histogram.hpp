@@ -27,6 +27,8 @@ struct Histogram {
   [[nodiscard]] std::vector<double> pdf() const;
   /// Bin one sample of weight w >= 0 (w = 1 for a plain count).
   void add(double x, double w = 1.0);
+  /// The bin b with edges[b] <= x < edges[b+1], for edges.front() <= x < edges.back().
+  [[nodiscard]] std::size_t bin_below_top(double x) const;
 };
 
 /// An empty histogram on the given edges; throws std::invalid_argument unless there are at least
