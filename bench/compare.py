@@ -121,6 +121,18 @@ def target_figures(samples, peer, quiet=None):
     return out
 
 
+def thread_balance(raw, workload):
+    """For each 2-thread wetgran run of `workload`, the slowest thread's time in its share of the
+    pair loop over the fastest's (wetgran_workload's `thread_pairs_us`; 1.0: equal halves). Runs
+    without the per-thread times (older builds) are left out."""
+    ratios = []
+    for r in raw:
+        times = r.get("thread_pairs_us") or []
+        if r.get("run") == f"wetgran_{workload}_2t" and len(times) >= 2 and min(times) > 0:
+            ratios.append(max(times) / min(times))
+    return ratios
+
+
 def print_quiet_figures(results, workloads, stolen, limit):
     one = [x for g in stolen.values() for k, v in g.items() if k.endswith(("_1t", "_1r")) for x in v]
     two = [x for g in stolen.values() for k, v in g.items() if k.endswith(("_2t", "_2r")) for x in v]
@@ -206,6 +218,10 @@ def main():
               f" {per_grain}")
     if steal_known:
         print_quiet_figures(results, workloads, stolen, args.quiet_steal)
+    balance = {w: thread_balance(raw, w) for w in workloads}
+    if any(balance.values()):
+        print("each thread's share of the pair loop on 2 threads, slowest over fastest, median (range): " +
+              ", ".join(f"{w} {statistics.median(v):.2f} ({min(v):.2f}-{max(v):.2f})" for w, v in balance.items() if v))
     states = [r["cores_before"]["two_threads"] for r in raw if "cores_before" in r]
     print("the 2 CPUs before the 2-thread runs: " +
           ", ".join(f"{states.count(s)} x {s}" for s in dict.fromkeys(states)))

@@ -5,6 +5,7 @@
 //   wetgran_workload --workload dry|wet|large [--steps 20000] [--threads 1] [--cache DIR] [--skin 0.1]
 #include <CLI/CLI.hpp>
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
 #include <chrono>
 #include <filesystem>
@@ -70,6 +71,7 @@ int main(int argc, char** argv) {
   const double every = p.output.every;
   long samples = static_cast<long>(sim.strain() / every) + 1;
   const long builds_before = sim.verlet_list().builds();  // the count goes on from the checkpoint
+  const auto thread_times_before = sim.pair_loop_thread_times();
   const auto t0 = std::chrono::steady_clock::now();
   for (long s = 0; s < steps; ++s) {
     // As a run does: only the steps that are sampled record the pairs' force parts.
@@ -83,16 +85,27 @@ int main(int argc, char** argv) {
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   const auto& t = sim.timers();
   const ObserverCost& cost = observers.cost();  // each observer's share of the step, as fractions
+  // Each thread's share of the pair loop and its wait at the barrier, per step, in us (empty on
+  // 1 thread): how unequal the two CPUs were during the run.
+  std::vector<double> thread_pairs_us, thread_wait_us;
+  const auto thread_times = sim.pair_loop_thread_times();
+  for (std::size_t u = 0; u < thread_times.size(); ++u) {
+    const ThreadedPairLoop::ThreadTime before = u < thread_times_before.size() ? thread_times_before[u] : ThreadedPairLoop::ThreadTime{};
+    thread_pairs_us.push_back(1e6 * (thread_times[u].pairs - before.pairs) / static_cast<double>(steps));
+    thread_wait_us.push_back(1e6 * (thread_times[u].wait - before.wait) / static_cast<double>(steps));
+  }
   fmt::print(
       "{{\"workload\": \"{}\", \"N\": {}, \"threads\": {}, \"steps\": {}, \"seconds\": {:.4f}, "
       "\"particle_steps_per_second\": {:.4g}, \"skin\": {}, \"pairs\": {}, \"builds\": {}, "
       "\"fraction\": {{\"neighbor\": {:.3f}, \"pairs\": {:.3f}, \"integrate\": {:.3f}, \"observers\": {:.3f}, "
       "\"other\": {:.3f}}}, \"samples\": {}, "
       "\"observer_fraction\": {{\"time_series\": {:.4f}, \"stress_parts\": {:.4f}, \"coordination\": {:.4f}, "
-      "\"profiles\": {:.4f}, \"distributions\": {:.4f}, \"lifetimes\": {:.4f}, \"clusters\": {:.4f}}}}}\n",
+      "\"profiles\": {:.4f}, \"distributions\": {:.4f}, \"lifetimes\": {:.4f}, \"clusters\": {:.4f}}}, "
+      "\"thread_pairs_us\": [{:.2f}], \"thread_wait_us\": [{:.2f}]}}\n",
       workload, p.system.N, threads, steps, seconds, static_cast<double>(p.system.N) * steps / seconds,
       skin, sim.pairs().size(), sim.verlet_list().builds() - builds_before, t.neighbor / seconds, t.pairs / seconds, t.integrate / seconds,
       cost.total() / seconds, 1.0 - (t.neighbor + t.pairs + t.integrate + cost.total()) / seconds, row,
       cost.time_series / seconds, cost.stress_parts / seconds, cost.coordination / seconds, cost.profiles / seconds,
-      cost.distributions / seconds, cost.lifetimes / seconds, cost.clusters / seconds);
+      cost.distributions / seconds, cost.lifetimes / seconds, cost.clusters / seconds,
+      fmt::join(thread_pairs_us, ", "), fmt::join(thread_wait_us, ", "));
 }

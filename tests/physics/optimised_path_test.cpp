@@ -175,6 +175,32 @@ TEST(OptimisedPath, ThreadsNotGrantedByOpenMPLeaveNoPairOut) {
   ASSERT_NO_FATAL_FAILURE(expect_same_forces_to_round_off(one, r1, starved, r2, ", a team of one"));
 }
 
+TEST(OptimisedPath, EachThreadsTimeInThePairLoopAddsUp) {
+  // Every thread of the team times its chunk and its wait, and the times add up over runs; the
+  // 1-thread loop keeps none.
+  ShearedSystem system;
+  Particles grains;
+  PairStore pairs;
+  PairLoopResult result;
+  ThreadedPairLoop loop1(1), loop2(2);
+  system.evaluate(loop1, grains, pairs, result);
+  EXPECT_TRUE(loop1.thread_times().empty());
+  system.evaluate(loop2, grains, pairs, result);
+  const auto once = loop2.thread_times();
+  ASSERT_EQ(once.size(), 2u);
+  for (const auto& t : once) {
+    EXPECT_GT(t.pairs, 0.0);
+    EXPECT_GE(t.wait, 0.0);
+  }
+  for (int k = 0; k < 3; ++k) system.evaluate(loop2, grains, pairs, result);
+  const auto four = loop2.thread_times();
+  ASSERT_EQ(four.size(), 2u);
+  for (std::size_t u = 0; u < 2; ++u) {
+    EXPECT_GT(four[u].pairs, once[u].pairs) << "thread " << u;
+    EXPECT_GE(four[u].wait, once[u].wait) << "thread " << u;
+  }
+}
+
 TEST(OptimisedPath, AnyThreadCountGivesTheOneThreadForcesToRoundOff) {
   // Each thread's chunk of pairs is cut at a grain boundary and its shares on later blocks'
   // grains are added by their owners: with 3 and 5 threads, shares cross more than one block.

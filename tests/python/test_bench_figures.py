@@ -69,6 +69,19 @@ class TargetFigures(unittest.TestCase):
             compare.pairwise_median([1.0, 2.0], [1.0])
 
 
+class ThreadBalance(unittest.TestCase):
+    def test_slowest_thread_over_fastest_per_2_thread_run(self):
+        raw = [{"run": "wetgran_wet_2t", "thread_pairs_us": [200.0, 125.0]},
+               {"run": "wetgran_wet_2t", "thread_pairs_us": [130.0, 143.0]},
+               {"run": "wetgran_wet_1t", "thread_pairs_us": []},
+               {"run": "wetgran_dry_2t", "thread_pairs_us": [100.0, 150.0]},
+               {"run": "wetgran_wet_2t"},  # an older build: no per-thread times
+               {"run": "lammps_2r"}]
+        self.assertEqual([round(x, 6) for x in compare.thread_balance(raw, "wet")], [1.6, 1.1])
+        self.assertEqual(compare.thread_balance(raw, "dry"), [1.5])
+        self.assertEqual(compare.thread_balance(raw, "large"), [])
+
+
 class Steal(unittest.TestCase):
     """The CPU time the hypervisor takes from the VM, from /proc/stat (man 5 proc: user nice system
     idle iowait irq softirq steal guest guest_nice, in clock ticks)."""

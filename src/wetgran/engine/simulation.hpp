@@ -95,6 +95,10 @@ class Simulation {
 
   [[nodiscard]] SimulationState state() const;
   [[nodiscard]] const StepTimers& timers() const { return timers_; }
+  /// Each thread's time in its share of the pair loop and at its barrier (empty on 1 thread).
+  [[nodiscard]] std::vector<ThreadedPairLoop::ThreadTime> pair_loop_thread_times() const {
+    return pair_loop_.thread_times();
+  }
 
  private:
   /// The pair loop; then block_work(a0, a1, t) per thread on its block (ThreadedPairLoop::run).

@@ -10,6 +10,7 @@
 #include <omp.h>
 
 #include <algorithm>
+#include <chrono>
 #include <vector>
 
 #include "wetgran/interact/pair_forces.hpp"
@@ -47,6 +48,19 @@ class ThreadedPairLoop {
   explicit ThreadedPairLoop(int threads = 1) : threads_(threads < 1 ? 1 : threads) {}
   [[nodiscard]] int threads() const { return threads_; }
 
+  /// One thread's wall time in the loop since the loop was made, in s: its chunk of the pairs,
+  /// and its wait at the barrier for the slowest thread (what unequal CPUs cost a fixed split).
+  struct ThreadTime {
+    double pairs = 0.0;
+    double wait = 0.0;
+  };
+  /// One per thread on several threads (a thread OpenMP did not grant keeps zeros); empty on 1.
+  [[nodiscard]] std::vector<ThreadTime> thread_times() const {
+    std::vector<ThreadTime> times;
+    for (const ThreadOwn& o : own_) times.push_back(o.time);
+    return times;
+  }
+
   /// Clears grains.force and grains.torque, then runs the pair loop over every pair. Then
   /// block_work(g0, g1, t) on each thread t for its block of grains [g0, g1) (pair_block_begin),
   /// whose forces are then final: per-grain work in the same parallel region, on the core that
@@ -81,10 +95,14 @@ class ThreadedPairLoop {
       for (std::size_t a = g0; a < g1; ++a) grains.force[a] = grains.torque[a] = Vec3{};
       ThreadOwn& own = own_[t];
       own.deferred.clear();
+      const auto started = std::chrono::steady_clock::now();
       pair_forces_range<Law, true>(in, law, cell, grains, pairs, begin, end, grains.force.data(), grains.torque.data(),
                         events.enabled ? &own.ended : nullptr, own.partial,
                         ForeignGrains{static_cast<std::uint32_t>(g1), &own.deferred});
+      const auto finished = std::chrono::steady_clock::now();
 #pragma omp barrier
+      own.time.pairs += std::chrono::duration<double>(finished - started).count();
+      own.time.wait += std::chrono::duration<double>(std::chrono::steady_clock::now() - finished).count();
       for (std::size_t u = 0; u < t; ++u)
         for (const DeferredForce& d : own_[u].deferred)
           if (d.grain >= g0 && d.grain < g1) {
@@ -114,6 +132,7 @@ class ThreadedPairLoop {
     std::vector<DeferredForce> deferred;  ///< shares on later blocks' grains
     std::vector<InteractionEnd> ended;    ///< contact and bridge ends
     PairLoopResult partial;
+    ThreadTime time;
   };
   std::vector<ThreadOwn> own_;
 };
