@@ -3,6 +3,8 @@ add_library(wetgran_engine STATIC
   wetgran/neighbor/cell_list.cpp
   wetgran/neighbor/verlet_list.cpp
   wetgran/neighbor/spatial_order.cpp
+  wetgran/interact/pair_split.cpp
+  wetgran/interact/batch_virial.cpp
   wetgran/engine/simulation.cpp
   wetgran/engine/packing.cpp
 )

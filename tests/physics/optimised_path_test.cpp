@@ -1,7 +1,8 @@
 // The product's pair loop (compare-and-subtract images, hoisted parameters, threads)
 // against the straightforward reference kept in tests/support: the same trajectories to
 // round-off over a few hundred steps, dry and wet, on 1 and 2 threads, across neighbour-list
-// rebuilds and Lees-Edwards wraps.
+// rebuilds and Lees-Edwards wraps; and on any thread count and any split of the pairs among
+// the threads, the 1-thread loop's bits.
 #include <gtest/gtest.h>
 
 #include <omp.h>
@@ -9,6 +10,8 @@
 #include <algorithm>
 #include <cmath>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "support/reference_pair_forces.hpp"
 #include "support/test_systems.hpp"
@@ -96,6 +99,65 @@ void compare(double Pstar, int threads) {
   EXPECT_EQ(product.events.ended.size(), reference.events.ended.size());
 }
 
+/// The state after `steps` steps of the product's loop on `threads` threads whose shares of the
+/// pairs are set from `shares` in turn, every 37 steps, and rebalanced every `window` runs in
+/// between.
+Stepper sheared_with_shares(double Pstar, int threads, const std::vector<std::vector<double>>& shares, int window,
+                            int steps) {
+  SimulationParameters p = small_parameters(300, Pstar, 0.3);
+  p.material.kappa = 2000.0;  // softer grains: more motion per step, more rebuilds and wraps
+  Stepper product(p, small_packing(300));
+  ThreadedPairLoop loop(threads, window);
+  for (int s = 0; s < steps; ++s) {
+    if (!shares.empty() && s % 37 == 0) loop.set_shares(shares[static_cast<std::size_t>(s / 37) % shares.size()]);
+    product.step([&](const PairLoopInput& in, const auto& law, Stepper& st, PairLoopResult& r) {
+      loop.run(in, law, st.cell, st.grains, st.pairs, st.events, r);
+    });
+  }
+  return product;
+}
+
+/// Every grain's and pair's state the same, bit for bit.
+void expect_same_bits(const Stepper& one, const Stepper& other, const std::string& label) {
+  ASSERT_EQ(one.pairs.size(), other.pairs.size()) << label;
+  for (std::size_t a = 0; a < one.grains.size(); ++a) {
+    ASSERT_EQ(other.grains.position[a], one.grains.position[a]) << "grain " << a << label;
+    ASSERT_EQ(other.grains.velocity[a], one.grains.velocity[a]) << "grain " << a << label;
+    ASSERT_EQ(other.grains.spin[a], one.grains.spin[a]) << "grain " << a << label;
+    ASSERT_EQ(other.grains.force[a], one.grains.force[a]) << "grain " << a << label;
+    ASSERT_EQ(other.grains.torque[a], one.grains.torque[a]) << "grain " << a << label;
+  }
+  for (std::size_t k = 0; k < one.pairs.size(); ++k) {
+    ASSERT_EQ(other.pairs.tangential_force[k], one.pairs.tangential_force[k]) << "pair " << k << label;
+    ASSERT_EQ(other.pairs.previous_deflection[k], one.pairs.previous_deflection[k]) << "pair " << k << label;
+    ASSERT_EQ(other.pairs.flags[k], one.pairs.flags[k]) << "pair " << k << label;
+  }
+  ASSERT_EQ(other.events.ended.size(), one.events.ended.size()) << label;
+}
+
+/// Each grain's force is summed in pair order on any split (PairSplit), so every split and
+/// thread count gives the 1-thread run's bits.
+void expect_any_split_gives_the_one_thread_bits(double Pstar) {
+  const int steps = 1500;  // as compare(): enough for rebuilds and wraps
+  const Stepper one = sheared_with_shares(Pstar, 1, {}, 1 << 30, steps);
+  ASSERT_GT(one.verlet.builds(), 2) << "must cross neighbour-list rebuilds";
+  ASSERT_GT(one.wraps, 0) << "must cross Lees-Edwards faces";
+  // Halves; cuts anywhere, moving during the run; a thread with a tenth of the pairs; 3 and 5
+  // threads, whose grains are touched by up to three threads; the balancing at work every 3 runs.
+  const std::vector<std::pair<int, std::vector<std::vector<double>>>> splits = {
+      {2, {{0.5, 0.5}}},
+      {2, {{0.13, 0.87}, {0.9, 0.1}, {0.61, 0.39}}},
+      {3, {{0.2, 0.5, 0.3}, {0.6, 0.1, 0.3}}},
+      {5, {{0.1, 0.3, 0.1, 0.3, 0.2}}},
+      {2, {}},
+  };
+  for (const auto& [threads, shares] : splits) {
+    const std::string label = ", " + std::to_string(threads) + " threads, " + std::to_string(shares.size()) + " splits";
+    const Stepper other = sheared_with_shares(Pstar, threads, shares, shares.empty() ? 3 : 1 << 30, steps);
+    ASSERT_NO_FATAL_FAILURE(expect_same_bits(one, other, label));
+  }
+}
+
 /// A wet system sheared for 200 steps, for single force evaluations by ThreadedPairLoop.
 struct ShearedSystem {
   SimulationParameters p = small_parameters(300, 1.0, 0.3);
@@ -117,19 +179,17 @@ struct ShearedSystem {
   }
 };
 
-/// `other`'s forces, torques and virial equal `one`'s to round-off: within 1e-12 of the largest
-/// force. A pair left out or a stale force differs by a whole contact force, or by 1e9.
-void expect_same_forces_to_round_off(const Particles& one, const PairLoopResult& r1, const Particles& other,
-                                     const PairLoopResult& r, const std::string& label) {
-  double largest = 0.0;
-  for (const Vec3& f : one.force) largest = std::max(largest, norm(f));
+/// `other`'s forces, torques and virial are `one`'s, bit for bit: each grain's force is summed
+/// in the same order on any thread count (PairSplit). A pair left out or a stale force differs
+/// by a whole contact force, or by 1e9.
+void expect_same_forces(const Particles& one, const PairLoopResult& r1, const Particles& other, const PairLoopResult& r,
+                        const std::string& label) {
   for (std::size_t a = 0; a < one.size(); ++a) {
-    ASSERT_LT(norm(other.force[a] - one.force[a]), 1e-12 * largest) << "grain " << a << label;
-    ASSERT_LT(norm(other.torque[a] - one.torque[a]), 1e-12 * largest) << "grain " << a << label;
+    ASSERT_EQ(other.force[a], one.force[a]) << "grain " << a << label;
+    ASSERT_EQ(other.torque[a], one.torque[a]) << "grain " << a << label;
   }
   for (int i = 0; i < 3; ++i)
-    for (int j = 0; j < 3; ++j)
-      EXPECT_NEAR(r.virial[i][j], r1.virial[i][j], 1e-12 * std::abs(r1.virial[1][1])) << label;
+    for (int j = 0; j < 3; ++j) EXPECT_EQ(r.virial[i][j], r1.virial[i][j]) << label;
 }
 
 }  // namespace
@@ -170,9 +230,9 @@ TEST(OptimisedPath, ThreadsNotGrantedByOpenMPLeaveNoPairOut) {
     system.evaluate(loop2, starved, pairs_starved, r2);
   }
   omp_set_max_active_levels(levels);
-  // To round-off, not bit for bit: the team of one runs the loop's deferring instance, which a
-  // native build (-march with FMA) may contract into multiply-adds differently.
-  ASSERT_NO_FATAL_FAILURE(expect_same_forces_to_round_off(one, r1, starved, r2, ", a team of one"));
+  // Bit for bit, though the team of one runs the loop's deferring instance: the arithmetic that
+  // a compiler may fuse differently in two instances is out of line (add_pair_virials).
+  ASSERT_NO_FATAL_FAILURE(expect_same_forces(one, r1, starved, r2, ", a team of one"));
 }
 
 TEST(OptimisedPath, EachThreadsTimeInThePairLoopAddsUp) {
@@ -201,9 +261,9 @@ TEST(OptimisedPath, EachThreadsTimeInThePairLoopAddsUp) {
   }
 }
 
-TEST(OptimisedPath, AnyThreadCountGivesTheOneThreadForcesToRoundOff) {
-  // Each thread's chunk of pairs is cut at a grain boundary and its shares on later blocks'
-  // grains are added by their owners: with 3 and 5 threads, shares cross more than one block.
+TEST(OptimisedPath, AnyThreadCountGivesTheOneThreadForcesBitForBit) {
+  // Each thread's shares on later blocks' grains are added by their owners, after their own:
+  // with 3 and 5 threads, shares cross more than one block.
   ShearedSystem system;
   Particles one;
   PairStore pairs_one;
@@ -216,11 +276,16 @@ TEST(OptimisedPath, AnyThreadCountGivesTheOneThreadForcesToRoundOff) {
     PairLoopResult r;
     ThreadedPairLoop loop(threads);
     system.evaluate(loop, many, pairs_many, r);
-    ASSERT_NO_FATAL_FAILURE(expect_same_forces_to_round_off(one, r1, many, r, ", threads " + std::to_string(threads)));
+    ASSERT_NO_FATAL_FAILURE(expect_same_forces(one, r1, many, r, ", threads " + std::to_string(threads)));
     EXPECT_EQ(r.largest_deflection, r1.largest_deflection);
     for (std::size_t k = 0; k < pairs_one.size(); ++k) {
       ASSERT_EQ(pairs_many.flags[k], pairs_one.flags[k]) << "pair " << k;
       ASSERT_EQ(pairs_many.tangential_force[k], pairs_one.tangential_force[k]) << "pair " << k;
     }
   }
+}
+
+TEST(OptimisedPath, AnySplitOfTheWetPairsGivesTheOneThreadBits) { expect_any_split_gives_the_one_thread_bits(1.0); }
+TEST(OptimisedPath, AnySplitOfTheDryPairsGivesTheOneThreadBits) {
+  expect_any_split_gives_the_one_thread_bits(std::numeric_limits<double>::infinity());
 }

@@ -1,7 +1,8 @@
 // Simulation::step on several threads (two parallel regions, the pair loop's blocks of grains,
-// the servo found by every thread from the block sums) against the 1-thread step: the same
-// trajectory, cell height and servo rate to round-off across neighbour-list rebuilds, with and
-// without the servo, and on 7 threads, whose pairs' shares cross several blocks.
+// the servo found by every thread from the chunks' sums) against the 1-thread step: the same
+// trajectory, cell height and servo rate bit for bit across neighbour-list rebuilds, with and
+// without the servo, and on 7 threads, whose pairs' shares cross several blocks; the pair
+// loop's split moves with the threads' measured speeds all along (ThreadedPairLoop).
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -22,12 +23,12 @@ Simulation sheared(const SimulationParameters& p, int threads, bool servo) {
   return Simulation(p, small_packing(300).grains, small_packing(300).cell, options);
 }
 
-/// Largest |x_many - x_one| over grains, relative to the scale of the quantity.
+/// The first grain whose get(., a) differs by a bit between the runs, or -1.
 template <class Get>
-double worst(const Simulation& one, const Simulation& many, Get get, double scale) {
-  double w = 0.0;
-  for (std::size_t a = 0; a < one.grains().size(); ++a) w = std::max(w, norm(get(many, a) - get(one, a)) / scale);
-  return w;
+long first_differing(const Simulation& one, const Simulation& many, Get get) {
+  for (std::size_t a = 0; a < one.grains().size(); ++a)
+    if (!(get(many, a) == get(one, a))) return static_cast<long>(a);
+  return -1;
 }
 
 void compare_with_one_thread(int threads, bool servo) {
@@ -39,18 +40,17 @@ void compare_with_one_thread(int threads, bool servo) {
   }
   ASSERT_GT(one.verlet_list().builds(), 2) << "the test must cross neighbour-list rebuilds";
   ASSERT_EQ(one.verlet_list().builds(), many.verlet_list().builds());
-  // A grain moves ~gammadot L2 t ~ 1 a here and its velocity is ~0.3 a/t0: a round-off
-  // difference of 1e-16 grows to ~1e-12 over these steps, a missed or doubled kick is ~1e-3.
-  const double v_scale = p.shear.I * one.cell().L2();
-  EXPECT_LT(worst(one, many, [](const Simulation& s, std::size_t a) { return s.grains().position[a]; }, one.cell().L2()), 1e-9);
-  EXPECT_LT(worst(one, many, [](const Simulation& s, std::size_t a) { return s.grains().velocity[a]; }, v_scale), 1e-9);
-  EXPECT_LT(worst(one, many, [](const Simulation& s, std::size_t a) { return s.grains().spin[a]; }, v_scale), 1e-9);
-  EXPECT_NEAR(many.cell().L2(), one.cell().L2(), 1e-12 * one.cell().L2());
-  EXPECT_NEAR(many.cell().image_offset(), one.cell().image_offset(), 1e-12 * one.cell().L1());
+  // Each grain's force is summed in pair order on any split (PairSplit), and v_2^2 chunk by
+  // chunk: nothing depends on the thread count, not even round-off.
+  EXPECT_EQ(first_differing(one, many, [](const Simulation& s, std::size_t a) { return s.grains().position[a]; }), -1);
+  EXPECT_EQ(first_differing(one, many, [](const Simulation& s, std::size_t a) { return s.grains().velocity[a]; }), -1);
+  EXPECT_EQ(first_differing(one, many, [](const Simulation& s, std::size_t a) { return s.grains().spin[a]; }), -1);
+  EXPECT_EQ(many.cell().L2(), one.cell().L2());
+  EXPECT_EQ(many.cell().image_offset(), one.cell().image_offset());
   if (servo) {
     ASSERT_NE(one.servo_rate(), 0.0) << "the servo must move the cell in this test";
-    EXPECT_NEAR(many.servo_rate(), one.servo_rate(), 1e-9 * std::abs(one.servo_rate()));
-    EXPECT_NEAR(many.measured_sigma_22(), one.measured_sigma_22(), 1e-9);
+    EXPECT_EQ(many.servo_rate(), one.servo_rate());
+    EXPECT_EQ(many.measured_sigma_22(), one.measured_sigma_22());
   } else {
     EXPECT_EQ(many.cell().L2(), small_packing(300).cell.L2());
   }

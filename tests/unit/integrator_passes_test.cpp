@@ -78,18 +78,29 @@ TEST(IntegratorPasses, DriftInStretchesGivesTheBitsOfAMoveThenAWrapPerGrain) {
   }
 }
 
-TEST(IntegratorPasses, SumOfV2SquaredIsTheSumToRoundOffAndExactWhereItsPartsAre) {
+TEST(IntegratorPasses, SumOfV2SquaredIsTheSumToItsResolutionAndTheSameOverAnyBlocks) {
   std::mt19937 rng(3);
   std::uniform_real_distribution<double> v(-1.0, 1.0);
   Particles g;
-  g.resize(1003);  // not a multiple of the 8 partial sums
+  g.resize(1003);
   for (auto& u : g.velocity) u = Vec3{v(rng), v(rng), v(rng)};
+  const double resolution = std::ldexp(1.0, -32);
   for (const auto& [a0, a1] : {std::pair<std::size_t, std::size_t>{0, 1003}, {5, 998}, {17, 20}, {9, 9}}) {
     double sum = 0.0;
     for (std::size_t a = a0; a < a1; ++a) sum += g.velocity[a].y * g.velocity[a].y;
-    EXPECT_NEAR(sum_v2_squared(g, a0, a1), sum, 1e-14 * (1.0 + sum)) << a0 << ".." << a1;
+    // Each grain's v_2^2 rounded to the nearest multiple of 2^-32, and nothing else.
+    EXPECT_NEAR(sum_v2_squared(g, a0, a1), sum, 0.5 * resolution * static_cast<double>(a1 - a0) + 1e-15 * sum)
+        << a0 << ".." << a1;
   }
-  // Small integers: every partial sum is exact, so any order gives the one true value.
+  // Multiples of 2^-32 add up exactly: blocks cut anywhere give the whole sum bit for bit (the
+  // threads' blocks follow the pair loop's moving split).
+  const double whole = sum_v2_squared(g, 0, g.size());
+  for (const std::size_t cut : {1u, 8u, 500u, 1002u}) {
+    EXPECT_EQ(sum_v2_squared(g, 0, cut) + sum_v2_squared(g, cut, g.size()), whole) << "cut " << cut;
+    EXPECT_EQ(sum_v2_squared(g, 0, cut / 2) + sum_v2_squared(g, cut / 2, cut) + sum_v2_squared(g, cut, g.size()), whole);
+  }
+  // Multiples of the resolution come back exactly; every grain is counted once: the last
+  // grain counted twice or skipped would move the sum by 1e6.
   std::uniform_int_distribution<int> k(-9, 9);
   double exact = 0.0;
   for (auto& u : g.velocity) {
@@ -97,8 +108,6 @@ TEST(IntegratorPasses, SumOfV2SquaredIsTheSumToRoundOffAndExactWhereItsPartsAre)
     exact += u.y * u.y;
   }
   EXPECT_EQ(sum_v2_squared(g, 0, g.size()), exact);
-  // Every grain is in one partial sum once: the last grain (the tail's) counted twice or
-  // skipped would move the sum by 1e6.
   const double last = g.velocity[1002].y;
   g.velocity[1002].y = 1e3;
   EXPECT_EQ(sum_v2_squared(g, 0, g.size()), exact - last * last + 1e6);

@@ -64,8 +64,8 @@ void add_run_command(CLI::App& app) {
                   "Continue the run in this output directory from its last checkpoint (bitwise identical)");
   run->add_flag("--force", args->force, "Overwrite an existing, non-empty output directory");
   run->add_option("--threads", args->threads,
-                  "Threads of the pair loop (default: OMP_NUM_THREADS, else 1); a resumed run is bitwise "
-                  "identical with the same count, equal to round-off with another")
+                  "Threads of the step (default: OMP_NUM_THREADS, else 1); the run is the same, bit for "
+                  "bit, on any count, and may be resumed on another")
       ->check(CLI::Range(1, 256));
   run->add_option("--stop-at", args->stop_at,
                   "Stop with a checkpoint once this strain is reached (e.g. the end of a batch slot); "

@@ -6,8 +6,9 @@ namespace wetgran {
 
 /// Raised by every change of the dynamics: a force law, the integrator, the servo, the
 /// Lees-Edwards rules, the packing protocol. Round-off changes leave it alone (the order of a sum,
-/// another compiler, -march, the thread count): the chaos amplifies them into another trajectory
-/// of the same dynamics, a statistically equivalent run, as a resume on another machine is.
+/// another compiler, -march; the thread count changes no bit): the chaos amplifies them into
+/// another trajectory of the same dynamics, a statistically equivalent run, as a resume on
+/// another machine is.
 /// Checkpoints and summaries carry it: a run continued by an engine of another revision would
 /// splice two dynamics into one trajectory, so wetgran refuses that resume, and a sweep can tell
 /// which finished runs were made by the current dynamics.

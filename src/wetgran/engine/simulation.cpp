@@ -191,11 +191,12 @@ void Simulation::step(ForceParts parts) {
 }
 
 // The same step in two parallel regions, each thread on its block of grains of the pair loop
-// (pair_block_begin): (1) kick, v_2^2 sum, servo and cell, drift and tracking; (2) the pair loop,
-// then the closing kick and its v_2^2 sum. A region costs ~2x a barrier here, and a kick on the
-// core whose pair loop wrote the forces reads them from its own cache (docs/performance.md).
-// Every thread finds the servo's and the cell's move itself from the block sums, added in block
-// order: one barrier, and the same bits as thread 0's, which the members take after the region.
+// (ThreadedPairLoop::block_begin): (1) kick, v_2^2 sum, servo and cell, drift and tracking; (2)
+// the pair loop, then the closing kick and its v_2^2 sum. A region costs ~2x a barrier here, and
+// a kick on the core whose pair loop wrote the forces reads them from its own cache
+// (docs/performance.md). Every thread finds the servo's and the cell's move itself from the
+// blocks' sums of v_2^2 (exact in any order, sum_v2_squared): one barrier, and the same bits as
+// thread 0's, which the members take after the region.
 void Simulation::step_on_threads(ForceParts parts) {
   using clock = std::chrono::steady_clock;
   const auto t0 = clock::now();
@@ -214,7 +215,7 @@ void Simulation::step_on_threads(ForceParts parts) {
 #pragma omp parallel num_threads(T)
   {
     const auto t = static_cast<std::size_t>(omp_get_thread_num()), team = static_cast<std::size_t>(omp_get_num_threads());
-    const std::size_t a0 = pair_block_begin(pairs_, n, t, team), a1 = pair_block_begin(pairs_, n, t + 1, team);
+    const std::size_t a0 = pair_loop_.block_begin(n, t, team), a1 = pair_loop_.block_begin(n, t + 1, team);
     kick_block(grains_, half, a0, a1);
     double sigma_22 = 0.0;
     if (options_.servo) {

@@ -21,19 +21,25 @@ inline void kick_block(Particles& grains, double half_dt, std::size_t a0, std::s
   }
 }
 
-/// sum of v_2^2 over grains [a0, a1): the kinetic part of sigma_22 for the servo. Summed in 8
-/// partial sums (grain a into sum (a - a0) mod 8), added pairwise at the end: the compiler keeps
-/// them in vector registers, where a single running sum would wait for the previous addition at
-/// every grain. A fixed order, the same on every machine; it differs from the sum in grain order
-/// by round-off only.
-inline double sum_v2_squared(const Particles& grains, std::size_t a0, std::size_t a1) {
+/// The kinetic part of sigma_22 for the servo: sum of v_2^2 over grains [a0, a1), in a^2/t0^2,
+/// each grain's v_2^2 rounded to a multiple of 2^-32 (by adding and subtracting 2^20: the
+/// rounding that doubles do). Sums of such multiples below 2^21 are exact in doubles, in any
+/// order: any blocks of grains, on any thread count, give the same bits, and a thread's block
+/// needs no chain of partial sums with the next one's. The rounding, ~1e-10 of a typical v_2^2,
+/// is far below what the servo can feel. Summed in 8 partial sums for the vector registers (an
+/// order that no longer matters). Out of line: one body for every caller, so that a multiply-add
+/// fused in one caller and not in another cannot round a grain's term two ways.
+[[gnu::noinline]] inline double sum_v2_squared(const Particles& grains, std::size_t a0, std::size_t a1) {
   constexpr std::size_t lanes = 8;
+  // x + 2^20 - 2^20 is x rounded to a multiple of 2^(20-52) for 0 <= x < 2^20; the compiler may
+  // not fold it (no -ffast-math, CMakeLists).
+  constexpr double rounder = 1048576.0;
   const Vec3* v = grains.velocity.data();
   double part[lanes] = {};
   std::size_t a = a0;
   for (; a + lanes <= a1; a += lanes)
-    for (std::size_t l = 0; l < lanes; ++l) part[l] += v[a + l].y * v[a + l].y;
-  for (std::size_t l = 0; a < a1; ++a, ++l) part[l] += v[a].y * v[a].y;
+    for (std::size_t l = 0; l < lanes; ++l) part[l] += (v[a + l].y * v[a + l].y + rounder) - rounder;
+  for (std::size_t l = 0; a < a1; ++a, ++l) part[l] += (v[a].y * v[a].y + rounder) - rounder;
   return ((part[0] + part[1]) + (part[2] + part[3])) + ((part[4] + part[5]) + (part[6] + part[7]));
 }
 

@@ -7,6 +7,7 @@
 #include <cstddef>
 #include <cstdint>
 
+#include "wetgran/interact/batch_virial.hpp"
 #include "wetgran/interact/hertz_mindlin.hpp"
 
 namespace wetgran {
@@ -29,11 +30,6 @@ struct ContactBatch {
   double fx[capacity], fy[capacity], fz[capacity];
   double tx[capacity], ty[capacity], tz[capacity];
   double normal_elastic[capacity], normal_viscous[capacity];
-};
-
-/// Virial sum over a batch: sum of f_a d_b.
-struct BatchVirial {
-  double v00 = 0, v01 = 0, v02 = 0, v10 = 0, v11 = 0, v12 = 0, v20 = 0, v21 = 0, v22 = 0;
 };
 
 /// The contact law on every contact of the batch: forces, torques, new history, and the virial

@@ -1,42 +1,28 @@
 #pragma once
-// The pair loop on several threads (OpenMP), conflict-free without buffers: the pair list (sorted
-// by i, with j > i) is cut into contiguous chunks of about equal length, one per thread, at grain
-// boundaries, so that thread t's pairs have their i in a block of grains [first_t, first_t+1)
-// that only t touches. t clears and adds into its own block directly; its pairs' shares on grains
-// j of later blocks are deferred (ForeignGrains) and added by their owner after the loop, in
-// thread and pair order. So no thread waits before the loop, no buffer of forces is cleared or
-// summed, and the result depends on the thread count only through the order of the sums on the
-// grains near block ends (round-off), identical from run to run for a given count.
+// The pair loop on several threads (OpenMP), conflict-free without force buffers, and with the
+// same bits as on one thread: the pair list is split by a PairSplit (pair_split.hpp), at whole
+// stretches, into a range per thread, with a block of grains per thread. Thread t clears and
+// adds into its own block directly; its shares on later blocks' grains are deferred
+// (ForeignGrains) and added by their owner after the loop. The loop walks the list from its end
+// (pair_forces_range), so that a grain's own block's shares come first in the one-thread sum
+// too, then the earlier threads' in turn: the owner adds the deferred shares from the nearest
+// earlier thread to the first. Nothing depends on where the cuts fall, so they follow the
+// threads' measured speeds (balanced_shares, every balance_window runs): on a host whose two
+// vCPUs run at unequal speeds for seconds at a time (docs/performance.md), fixed halves would
+// run at the slower one's pace.
 #include <omp.h>
 
 #include <algorithm>
+#include <atomic>
 #include <chrono>
+#include <thread>
 #include <vector>
 
 #include "wetgran/interact/pair_forces.hpp"
+#include "wetgran/interact/pair_split.hpp"
+#include "wetgran/state/grain_blocks.hpp"
 
 namespace wetgran {
-
-/// First pair of chunk u of `team` chunks of the pair list (sorted by i): about n_pairs u / team,
-/// moved up to the first pair of its grain i.
-inline std::size_t pair_chunk_begin(const PairStore& pairs, std::size_t u, std::size_t team) {
-  const std::size_t n_pairs = pairs.size();
-  std::size_t k = n_pairs * u / team;
-  while (k > 0 && k < n_pairs && pairs.i[k] == pairs.i[k - 1]) ++k;
-  return k;
-}
-
-/// First grain of block u of `team`: the grains whose pairs (as i) are in chunk u, and the grains
-/// without pairs before the next chunk's first. The integrator's per-grain passes use the same
-/// blocks on several threads (Simulation), so that each grain's forces, written by one core in
-/// the pair loop, are kicked by that core. A function of the list only: a resumed run has them.
-inline std::size_t pair_block_begin(const PairStore& pairs, std::size_t n_grains, std::size_t u,
-                                    std::size_t team) {
-  if (u == 0) return 0;
-  if (u >= team) return n_grains;
-  const std::size_t k = pair_chunk_begin(pairs, u, team);
-  return k < pairs.size() ? pairs.i[k] : n_grains;
-}
 
 /// No per-block work after the pair loop (ThreadedPairLoop::run).
 struct NoBlockWork {
@@ -45,11 +31,18 @@ struct NoBlockWork {
 
 class ThreadedPairLoop {
  public:
-  explicit ThreadedPairLoop(int threads = 1) : threads_(threads < 1 ? 1 : threads) {}
+  /// Runs between two rebalancings of the split: long enough that a window's times are not
+  /// noise (~10 ms at N = 4000), short against the seconds that this host's vCPU speeds last.
+  static constexpr int default_balance_window = 64;
+
+  explicit ThreadedPairLoop(int threads = 1, int balance_window = default_balance_window)
+      : threads_(threads < 1 ? 1 : threads),
+        balance_window_(std::max(1, balance_window)),
+        shares_(static_cast<std::size_t>(threads_), 1.0 / threads_) {}
   [[nodiscard]] int threads() const { return threads_; }
 
-  /// One thread's wall time in the loop since the loop was made, in s: its chunk of the pairs,
-  /// and its wait at the barrier for the slowest thread (what unequal CPUs cost a fixed split).
+  /// One thread's wall time in the loop since the loop was made, in s: its range of the pairs,
+  /// and its wait at the barrier for the slowest thread (what unequal CPUs cost a split).
   struct ThreadTime {
     double pairs = 0.0;
     double wait = 0.0;
@@ -61,8 +54,25 @@ class ThreadedPairLoop {
     return times;
   }
 
+  /// Each thread's share of the pairs in the next runs (they sum to 1): equal at first, then
+  /// following the threads' speeds.
+  [[nodiscard]] const std::vector<double>& shares() const { return shares_; }
+  /// Sets the shares (one per thread, positive, summing to 1); the balancing goes on from them.
+  void set_shares(const std::vector<double>& shares) {
+    if (shares.size() == shares_.size()) shares_ = shares;
+  }
+  /// The split of the last run.
+  [[nodiscard]] const PairSplit& split() const { return split_; }
+  /// First grain of thread t's block of `team` threads for n grains: the last run's, if it had
+  /// that team and grain count (the per-grain passes then run on the core that wrote the
+  /// grains' forces), else n t / team.
+  [[nodiscard]] std::size_t block_begin(std::size_t n, std::size_t t, std::size_t team) const {
+    if (split_.threads() == team && split_.n_grains() == n) return split_.block(t);
+    return wetgran::block_begin(n, t, team);
+  }
+
   /// Clears grains.force and grains.torque, then runs the pair loop over every pair. Then
-  /// block_work(g0, g1, t) on each thread t for its block of grains [g0, g1) (pair_block_begin),
+  /// block_work(g0, g1, t) on each thread t for its block of grains [g0, g1) (block_begin),
   /// whose forces are then final: per-grain work in the same parallel region, on the core that
   /// wrote them (on 1 thread: block_work(0, n, 0) after the loop).
   template <class Law, class BlockWork = NoBlockWork>
@@ -70,7 +80,7 @@ class ThreadedPairLoop {
            PairStore& pairs, InteractionEvents& events, PairLoopResult& result,
            const BlockWork& block_work = {}) {
     const int T = threads_;
-    const std::size_t n_grains = grains.size(), n_pairs = pairs.size();
+    const std::size_t n_grains = grains.size();
     if (T == 1) {
       for (std::size_t a = 0; a < n_grains; ++a) grains.force[a] = grains.torque[a] = Vec3{};
       compute_pair_forces(in, law, cell, grains, pairs, events, result);
@@ -82,57 +92,103 @@ class ThreadedPairLoop {
       o.ended.clear();
       o.partial = PairLoopResult{};
     }
+    split_ = PairSplit(pairs, n_grains, shares_);
+    std::atomic_ref<int>(virial_turn_).store(T - 1);
 #pragma omp parallel num_threads(T)
     {
-      // The team OpenMP granted (fewer than T under OMP_THREAD_LIMIT or OMP_DYNAMIC): all the work
-      // is split over it. Every thread finds every cut itself: no thread waits for another.
       const auto t = static_cast<std::size_t>(omp_get_thread_num());
       const auto team = static_cast<std::size_t>(omp_get_num_threads());
-      const std::size_t begin = pair_chunk_begin(pairs, t, team);
-      const std::size_t end = t + 1 < team ? pair_chunk_begin(pairs, t + 1, team) : n_pairs;
-      const std::size_t g0 = pair_block_begin(pairs, n_grains, t, team);
-      const std::size_t g1 = pair_block_begin(pairs, n_grains, t + 1, team);
+      if (team != static_cast<std::size_t>(T)) {
+        // The team OpenMP granted (fewer than T under OMP_THREAD_LIMIT or OMP_DYNAMIC): all the
+        // work in equal shares over it (the same bits: no split changes them).
+#pragma omp single
+        {
+          split_ = PairSplit(pairs, n_grains, std::vector<double>(team, 1.0 / static_cast<double>(team)));
+          std::atomic_ref<int>(virial_turn_).store(static_cast<int>(team) - 1);
+        }
+      }
+      const std::size_t begin = split_.cut(t), end = split_.cut(t + 1);
+      const std::size_t g0 = split_.block(t), g1 = split_.block(t + 1);
       for (std::size_t a = g0; a < g1; ++a) grains.force[a] = grains.torque[a] = Vec3{};
       ThreadOwn& own = own_[t];
       own.deferred.clear();
+      own.stretch_virials.clear();
       const auto started = std::chrono::steady_clock::now();
-      pair_forces_range<Law, true>(in, law, cell, grains, pairs, begin, end, grains.force.data(), grains.torque.data(),
-                        events.enabled ? &own.ended : nullptr, own.partial,
-                        ForeignGrains{static_cast<std::uint32_t>(g1), &own.deferred});
+      pair_forces_range<Law, true>(in, law, cell, grains, pairs, begin, end, grains.force.data(),
+                                   grains.torque.data(), events.enabled ? &own.ended : nullptr, own.partial,
+                                   ForeignGrains{static_cast<std::uint32_t>(g1), &own.deferred}, &own.stretch_virials);
       const auto finished = std::chrono::steady_clock::now();
 #pragma omp barrier
-      own.time.pairs += std::chrono::duration<double>(finished - started).count();
-      own.time.wait += std::chrono::duration<double>(std::chrono::steady_clock::now() - finished).count();
-      for (std::size_t u = 0; u < t; ++u)
+      const auto resumed = std::chrono::steady_clock::now();
+      const double pair_seconds = std::chrono::duration<double>(finished - started).count();
+      own.time.pairs += pair_seconds;
+      own.time.wait += std::chrono::duration<double>(resumed - finished).count();
+      // The earlier threads' shares, from the nearest one back: the one-thread loop's order.
+      for (std::size_t u = t; u-- > 0;)
         for (const DeferredForce& d : own_[u].deferred)
           if (d.grain >= g0 && d.grain < g1) {
             grains.force[d.grain] -= d.force;
-            grains.torque[d.grain] += d.torque;
+            if (d.with_torque) grains.torque[d.grain] += d.torque;
           }
       block_work(g0, g1, t);
+      // The balance weighs all of a thread's work in the region but its waits: the owners' sums
+      // of deferred shares come after the barrier.
+      own.window_pairs += static_cast<double>(end - begin);
+      own.window_seconds += pair_seconds + std::chrono::duration<double>(std::chrono::steady_clock::now() - resumed).count();
+      // The virial in the one-thread loop's order: the last thread's stretches first. Each
+      // thread takes over the sum from the next one (T - 1 waits for nobody, and 0 comes last).
+      while (std::atomic_ref<int>(virial_turn_).load(std::memory_order_acquire) != static_cast<int>(t))
+        std::this_thread::yield();  // more threads than CPUs: the one to wait for may need this one's
+      BatchVirial sum = t + 1 < team ? own_[t + 1].virial_sum : BatchVirial{};
+      for (const BatchVirial& v : own.stretch_virials) sum += v;
+      own.virial_sum = sum;
+      std::atomic_ref<int>(virial_turn_).store(static_cast<int>(t) - 1, std::memory_order_release);
     }
     result = PairLoopResult{};
-    for (std::size_t t = 0; t < static_cast<std::size_t>(T); ++t) {
-      for (int p = 0; p < 3; ++p)
-        for (int q = 0; q < 3; ++q) result.virial[p][q] += own_[t].partial.virial[p][q];
-      if (own_[t].partial.largest_deflection > result.largest_deflection) {
-        result.largest_deflection = own_[t].partial.largest_deflection;
-        result.deepest_pair = own_[t].partial.deepest_pair;
+    add_virial(result.virial, own_[0].virial_sum);
+    // Ends of contacts and bridges, and the deepest contact, in the one-thread loop's order.
+    for (std::size_t u = split_.threads(); u-- > 0;) {
+      if (own_[u].partial.largest_deflection > result.largest_deflection) {
+        result.largest_deflection = own_[u].partial.largest_deflection;
+        result.deepest_pair = own_[u].partial.deepest_pair;
       }
-      if (events.enabled) events.ended.insert(events.ended.end(), own_[t].ended.begin(), own_[t].ended.end());
+      if (events.enabled) events.ended.insert(events.ended.end(), own_[u].ended.begin(), own_[u].ended.end());
     }
+    if (++runs_in_window_ >= balance_window_) rebalance(split_.threads() == static_cast<std::size_t>(T));
   }
 
  private:
+  /// New shares from the window's times (if the whole team ran it), and a new window.
+  void rebalance(bool whole_team) {
+    std::vector<double> pairs_done, seconds;
+    for (ThreadOwn& o : own_) {
+      pairs_done.push_back(o.window_pairs);
+      seconds.push_back(o.window_seconds);
+      o.window_pairs = o.window_seconds = 0.0;
+    }
+    if (whole_team) shares_ = balanced_shares(shares_, pairs_done, seconds);
+    runs_in_window_ = 0;
+  }
+
   int threads_;
+  int balance_window_;
+  int runs_in_window_ = 0;
+  std::vector<double> shares_;
+  PairSplit split_;
+  /// The thread whose turn it is to add its stretches' virials (through std::atomic_ref: a
+  /// member std::atomic would make the loop, and the Simulation that holds it, immovable).
+  alignas(64) int virial_turn_ = 0;
   /// What one thread writes during the loop, on cache lines of its own: the vectors' ends move
   /// at every push_back (hundreds of deferred shares a step), and adjacent vectors of two
   /// threads on one line would send it from core to core at every push.
   struct alignas(64) ThreadOwn {
-    std::vector<DeferredForce> deferred;  ///< shares on later blocks' grains
-    std::vector<InteractionEnd> ended;    ///< contact and bridge ends
+    std::vector<DeferredForce> deferred;      ///< shares on later blocks' grains
+    std::vector<BatchVirial> stretch_virials;  ///< per stretch, in the loop's order
+    std::vector<InteractionEnd> ended;        ///< contact and bridge ends
     PairLoopResult partial;
+    BatchVirial virial_sum;  ///< this and the later threads' stretches
     ThreadTime time;
+    double window_pairs = 0.0, window_seconds = 0.0;  ///< since the last rebalancing
   };
   std::vector<ThreadOwn> own_;
 };
