@@ -61,23 +61,18 @@ grep -q "^mu = 0.4" "$work/cfg2/config.toml" || fail "test setup: material.mu no
 set +e; msg=$("$wetgran" run --resume "$work/cfg2" 2>&1); code=$?; set -e
 { [ "$code" -eq 1 ] && grep -q "differs" <<< "$msg"; } || fail "a changed value must refuse the resume: exit $code: $msg"
 
-# Two threads: stopped and resumed with the same count, bit for bit; against one thread, round-off.
+# Two threads: every output the same bits as on one thread (each grain's force and every sum of
+# the step are added in an order that does not depend on the threads, docs/architecture.md), and
+# a run stopped on 2 threads resumes on 1, and one stopped on 1 resumes on 2, bit for bit.
 "$wetgran" run "$work/tiny.toml" --out "$work/t2" --threads 2 > /dev/null
+same_outputs "$work/straight" "$work/t2" "2 threads against 1"
 "$wetgran" run "$work/tiny.toml" --out "$work/t2split" --threads 2 --stop-at 0.25 > /dev/null 2>&1
-"$wetgran" run --resume "$work/t2split" --threads 2 > /dev/null
-cmp "$work/t2/timeseries.csv" "$work/t2split/timeseries.csv" || fail "2-thread resumed time series differs"
-/usr/bin/python3 - "$work/straight/timeseries.csv" "$work/t2/timeseries.csv" <<'PY' || fail "1 and 2 threads differ beyond round-off"
-import csv, sys
-a = list(csv.DictReader(open(sys.argv[1])))
-b = list(csv.DictReader(open(sys.argv[2])))
-assert len(a) == len(b)
-# Early rows only: round-off differences grow chaotically, ~e^(t/t_c), over a strain unit.
-for ra, rb in list(zip(a, b))[:5]:
-    for k in ("phi", "L2", "sigma_yy"):
-        x, y = float(ra[k]), float(rb[k])
-        assert abs(x - y) <= 1e-6 * max(1.0, abs(x)), (k, ra["strain"], x, y)
-PY
-echo "2 threads: resume bitwise, 1 vs 2 threads within round-off"
+"$wetgran" run --resume "$work/t2split" --threads 1 > /dev/null
+same_outputs "$work/straight" "$work/t2split" "stopped on 2 threads, resumed on 1"
+"$wetgran" run "$work/tiny.toml" --out "$work/t1split" --threads 1 --stop-at 0.25 > /dev/null 2>&1
+"$wetgran" run --resume "$work/t1split" --threads 2 > /dev/null
+same_outputs "$work/straight" "$work/t1split" "stopped on 1 thread, resumed on 2"
+echo "2 threads: the 1-thread outputs bit for bit, and resumes across thread counts"
 
 # The automatic transient keeps per-block accumulators until the end: resume through them too.
 "$wetgran" run "$work/tiny.toml" --set shear.transient=auto --out "$work/auto" > /dev/null

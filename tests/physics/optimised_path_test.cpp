@@ -135,8 +135,8 @@ void expect_same_bits(const Stepper& one, const Stepper& other, const std::strin
   ASSERT_EQ(other.events.ended.size(), one.events.ended.size()) << label;
 }
 
-/// Each grain's force is summed in pair order on any split (PairSplit), so every split and
-/// thread count gives the 1-thread run's bits.
+/// Each grain's force is summed in the order of the pair loop's walk on any split (PairSplit),
+/// so every split and thread count gives the 1-thread run's bits.
 void expect_any_split_gives_the_one_thread_bits(double Pstar) {
   const int steps = 1500;  // as compare(): enough for rebuilds and wraps
   const Stepper one = sheared_with_shares(Pstar, 1, {}, 1 << 30, steps);

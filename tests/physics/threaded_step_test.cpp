@@ -1,5 +1,5 @@
 // Simulation::step on several threads (two parallel regions, the pair loop's blocks of grains,
-// the servo found by every thread from the chunks' sums) against the 1-thread step: the same
+// the servo found by every thread from the blocks' sums) against the 1-thread step: the same
 // trajectory, cell height and servo rate bit for bit across neighbour-list rebuilds, with and
 // without the servo, and on 7 threads, whose pairs' shares cross several blocks; the pair
 // loop's split moves with the threads' measured speeds all along (ThreadedPairLoop).
@@ -40,8 +40,9 @@ void compare_with_one_thread(int threads, bool servo) {
   }
   ASSERT_GT(one.verlet_list().builds(), 2) << "the test must cross neighbour-list rebuilds";
   ASSERT_EQ(one.verlet_list().builds(), many.verlet_list().builds());
-  // Each grain's force is summed in pair order on any split (PairSplit), and v_2^2 chunk by
-  // chunk: nothing depends on the thread count, not even round-off.
+  // Each grain's force is summed in the order of the pair loop's walk on any split (PairSplit),
+  // and each v_2^2 is rounded so that its sums are exact: nothing depends on the thread count,
+  // not even round-off.
   EXPECT_EQ(first_differing(one, many, [](const Simulation& s, std::size_t a) { return s.grains().position[a]; }), -1);
   EXPECT_EQ(first_differing(one, many, [](const Simulation& s, std::size_t a) { return s.grains().velocity[a]; }), -1);
   EXPECT_EQ(first_differing(one, many, [](const Simulation& s, std::size_t a) { return s.grains().spin[a]; }), -1);

@@ -1,6 +1,6 @@
 #pragma once
 // The virial sum over pairs, sum of F_a d_b (MODEL.md 4), as the pair loop adds it up: per
-// batch and per stretch of the list, the stretches' sums in list order.
+// batch and per stretch of the list, the stretches' sums in the order of the loop's walk.
 #include <cstddef>
 
 namespace wetgran {

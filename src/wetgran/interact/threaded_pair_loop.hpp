@@ -1,7 +1,7 @@
 #pragma once
 // The pair loop on several threads (OpenMP), conflict-free without force buffers, and with the
 // same bits as on one thread: the pair list is split by a PairSplit (pair_split.hpp), at whole
-// stretches, into a range per thread, with a block of grains per thread. Thread t clears and
+// blocks of the loop's walk, into a range per thread, with a block of grains per thread. Thread t clears and
 // adds into its own block directly; its shares on later blocks' grains are deferred
 // (ForeignGrains) and added by their owner after the loop. The loop walks the list from its end
 // (pair_forces_range), so that a grain's own block's shares come first in the one-thread sum
