@@ -45,7 +45,8 @@ TEST(PairSplit, CutsFallOnWholeBlocksOfTheWalkNearTheShares) {
   ASSERT_EQ(block % ContactBatch::capacity, 0u);
   ASSERT_LE(block, n / 32) << "cuts finer than 1/32 of the list";
   const std::vector<double> shares = {0.13, 0.5, 0.37};
-  const PairSplit split(pairs, 4000, shares);
+  PairSplit split;
+  split.plan(pairs, 4000, shares);
   ASSERT_EQ(split.threads(), 3u);
   EXPECT_EQ(split.cut(0), 0u);
   EXPECT_EQ(split.cut(3), n);
@@ -65,7 +66,8 @@ TEST(PairSplit, NoThreadsPairTouchesAnEarlierBlock) {
     const PairStore pairs = random_pairs(1000, 6000 + 777 * seed, seed);
     for (const std::vector<double>& shares :
          {std::vector<double>{0.5, 0.5}, {0.05, 0.95}, {0.9, 0.1}, {0.2, 0.3, 0.1, 0.4}}) {
-      const PairSplit split(pairs, 1000, shares);
+      PairSplit split;
+      split.plan(pairs, 1000, shares);
       EXPECT_EQ(split.block(0), 0u);
       EXPECT_EQ(split.block(split.threads()), 1000u);
       for (std::size_t t = 0; t < split.threads(); ++t) {
@@ -87,7 +89,8 @@ TEST(PairSplit, AListShorterThanABlockGoesToOneThread) {
   // 300 pairs, blocks of 512: half of the list rounds to no block at all.
   const PairStore pairs = random_pairs(100, 300, 7);
   ASSERT_GT(pair_walk_block(pairs.size()), pairs.size());
-  const PairSplit split(pairs, 100, {0.5, 0.5});
+  PairSplit split;
+  split.plan(pairs, 100, {0.5, 0.5});
   EXPECT_EQ(split.cut(1), 0u);
   EXPECT_EQ(split.cut(2), pairs.size());
   EXPECT_EQ(split.block(1), pairs.i[0]);

@@ -5,8 +5,8 @@
 
 namespace wetgran {
 
-PairSplit::PairSplit(const PairStore& pairs, std::size_t n_grains, const std::vector<double>& shares)
-    : n_grains_(n_grains) {
+void PairSplit::plan(const PairStore& pairs, std::size_t n_grains, const std::vector<double>& shares) {
+  n_grains_ = n_grains;
   const std::size_t T = std::max<std::size_t>(1, shares.size()), n_pairs = pairs.size();
   cut_.assign(T + 1, n_pairs);
   block_.assign(T + 1, n_grains);

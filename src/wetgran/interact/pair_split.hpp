@@ -19,10 +19,10 @@ namespace wetgran {
 class PairSplit {
  public:
 
-  PairSplit() = default;
-  /// The split of `pairs` (sorted by i) among shares.size() threads, thread t taking about
-  /// shares[t] of the pairs (the shares sum to 1).
-  PairSplit(const PairStore& pairs, std::size_t n_grains, const std::vector<double>& shares);
+  /// Splits `pairs` (sorted by i) among shares.size() threads, thread t taking about shares[t]
+  /// of the pairs (the shares sum to 1). In the arrays of the last split: no allocation in the
+  /// step.
+  void plan(const PairStore& pairs, std::size_t n_grains, const std::vector<double>& shares);
 
   [[nodiscard]] std::size_t threads() const { return cut_.empty() ? 0 : cut_.size() - 1; }
   [[nodiscard]] std::size_t n_grains() const { return n_grains_; }

@@ -92,7 +92,7 @@ class ThreadedPairLoop {
       o.ended.clear();
       o.partial = PairLoopResult{};
     }
-    split_ = PairSplit(pairs, n_grains, shares_);
+    split_.plan(pairs, n_grains, shares_);
     std::atomic_ref<int>(virial_turn_).store(T - 1);
 #pragma omp parallel num_threads(T)
     {
@@ -103,7 +103,7 @@ class ThreadedPairLoop {
         // work in equal shares over it (the same bits: no split changes them).
 #pragma omp single
         {
-          split_ = PairSplit(pairs, n_grains, std::vector<double>(team, 1.0 / static_cast<double>(team)));
+          split_.plan(pairs, n_grains, std::vector<double>(team, 1.0 / static_cast<double>(team)));
           std::atomic_ref<int>(virial_turn_).store(static_cast<int>(team) - 1);
         }
       }
