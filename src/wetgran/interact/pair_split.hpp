@@ -2,12 +2,12 @@
 // How the pair loop's threads share the pair list, so that the forces do not depend on the
 // share: thread t takes the pairs [cut(t), cut(t+1)), cut at whole blocks of the pair loop's
 // walk (the same stretches, batches and per-pair arithmetic on any split), and owns the grains
-// [block(t), block(t+1)) from the first grain i of its pairs on. The loop
-// walks the blocks from the last to the first, on one thread as on several: each grain's
-// force is then summed from the later threads' shares to the earlier ones', which is what a
-// thread that adds into its own block and leaves its shares on later blocks to their owners
-// gives (ThreadedPairLoop). So the cuts may follow the threads' measured speeds
-// (balanced_shares) without changing a bit of the run.
+// [block(t), block(t+1)) from the first grain i of its pairs on. The loop walks the blocks from
+// the last to the first, on one thread as on several: each grain's force is then summed from
+// the later threads' shares to the earlier ones', which is what a thread that adds into its own
+// block and leaves its shares on later blocks to their owners gives (ThreadedPairLoop). So the
+// cuts may follow the threads' measured speeds (balanced_shares) without changing a bit of the
+// run.
 #include <cstddef>
 #include <vector>
 
@@ -18,7 +18,6 @@ namespace wetgran {
 
 class PairSplit {
  public:
-
   /// Splits `pairs` (sorted by i) among shares.size() threads, thread t taking about shares[t]
   /// of the pairs (the shares sum to 1). In the arrays of the last split: no allocation in the
   /// step.
