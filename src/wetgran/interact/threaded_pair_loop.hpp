@@ -54,15 +54,11 @@ class ThreadedPairLoop {
     return times;
   }
 
-  /// Each thread's share of the pairs in the next runs (they sum to 1): equal at first, then
-  /// following the threads' speeds.
-  [[nodiscard]] const std::vector<double>& shares() const { return shares_; }
-  /// Sets the shares (one per thread, positive, summing to 1); the balancing goes on from them.
+  /// Sets each thread's share of the pairs in the next runs (one per thread, positive, summing to
+  /// 1; equal at first): the balancing goes on from them.
   void set_shares(const std::vector<double>& shares) {
     if (shares.size() == shares_.size()) shares_ = shares;
   }
-  /// The split of the last run.
-  [[nodiscard]] const PairSplit& split() const { return split_; }
   /// First grain of thread t's block of `team` threads for n grains: the last run's, if it had
   /// that team and grain count (the per-grain passes then run on the core that wrote the
   /// grains' forces), else n t / team.
