@@ -3,12 +3,15 @@
 // default [measure] at the default interval, as `wetgran run` samples them, from a steady sheared
 // state. Prints one JSON line.
 //   wetgran_workload --workload dry|wet|large [--steps 20000] [--threads 1] [--cache DIR] [--skin 0.1]
+//                    [--trace FILE]
 #include <CLI/CLI.hpp>
 #include <fmt/format.h>
 #include <fmt/ranges.h>
 
 #include <chrono>
+#include <cstdio>
 #include <filesystem>
+#include <memory>
 
 #include "wetgran/engine/packing.hpp"
 #include "wetgran/engine/simulation.hpp"
@@ -26,6 +29,7 @@ int main(int argc, char** argv) {
   double warmup_strain = 3.0;
   std::string cache = "bench-cache";
   double skin = SimulationParameters{}.neighbor.skin;
+  std::string trace_path;
   app.add_option("--workload", workload, "dry | wet | large")->check(CLI::IsMember({"dry", "wet", "large"}));
   app.add_option("--steps", steps, "timed steps");
   app.add_option("--threads", threads, "threads");
@@ -33,7 +37,19 @@ int main(int argc, char** argv) {
   app.add_option("--cache", cache, "directory of the prepared steady states");
   app.add_option("--skin", skin, "Verlet skin in a, for the timed steps (the steady state is prepared at the default)")
       ->check(CLI::Range(0.01, 1.0));
+  app.add_option("--trace", trace_path,
+                 "write one line per timed step to this file: step, its wall time in us, 1 if sampled, then per "
+                 "thread (2 or more threads) its time in the pair loop and its wait at the barrier after it, in us "
+                 "(what a window's means hide; the trace's own cost is in the step's time)");
   CLI11_PARSE(app, argc, argv);
+  std::unique_ptr<std::FILE, int (*)(std::FILE*)> trace(nullptr, &std::fclose);
+  if (!trace_path.empty()) {
+    trace.reset(std::fopen(trace_path.c_str(), "w"));
+    if (!trace) {
+      fmt::print(stderr, "--trace: cannot write {}\n", trace_path);
+      return 1;
+    }
+  }
 
   SimulationParameters p;
   p.system.N = workload == "large" ? 32000 : 4000;
@@ -76,7 +92,21 @@ int main(int argc, char** argv) {
   for (long s = 0; s < steps; ++s) {
     // As a run does: only the steps that are sampled record the pairs' force parts.
     const bool sampled = sim.strain_after_step() >= samples * every;
-    sim.step(sampled ? ForceParts::record : ForceParts::skip);
+    if (trace) {
+      const auto before = sim.pair_loop_thread_times();
+      const auto started = std::chrono::steady_clock::now();
+      sim.step(sampled ? ForceParts::record : ForceParts::skip);
+      const double us = 1e6 * std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+      fmt::print(trace.get(), "{} {:.2f} {:d}", s, us, sampled ? 1 : 0);
+      const auto after = sim.pair_loop_thread_times();
+      for (std::size_t u = 0; u < after.size(); ++u) {
+        const ThreadedPairLoop::ThreadTime b = u < before.size() ? before[u] : ThreadedPairLoop::ThreadTime{};
+        fmt::print(trace.get(), " {:.2f} {:.2f}", 1e6 * (after[u].pairs - b.pairs), 1e6 * (after[u].wait - b.wait));
+      }
+      fmt::print(trace.get(), "\n");
+    } else {
+      sim.step(sampled ? ForceParts::record : ForceParts::skip);
+    }
     if (sampled) {
       (void)observers.sample(sim, row++, sim.events().ended);
       ++samples;
