@@ -40,7 +40,7 @@ int main(int argc, char** argv) {
   app.add_option("--trace", trace_path,
                  "write one line per timed step to this file: step, its wall time in us, 1 if sampled, then per "
                  "thread (2 or more threads) its time in the pair loop and its wait at the barrier after it, in us "
-                 "(what a window's means hide; the trace's own cost is in the step's time)");
+                 "(what a window's means hide; the speed printed then includes the trace's own cost)");
   CLI11_PARSE(app, argc, argv);
   std::unique_ptr<std::FILE, int (*)(std::FILE*)> trace(nullptr, &std::fclose);
   if (!trace_path.empty()) {
