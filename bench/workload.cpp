@@ -38,7 +38,8 @@ int main(int argc, char** argv) {
   app.add_option("--skin", skin, "Verlet skin in a, for the timed steps (the steady state is prepared at the default)")
       ->check(CLI::Range(0.01, 1.0));
   app.add_option("--trace", trace_path,
-                 "write one line per timed step to this file: step, its wall time in us, 1 if sampled, then per "
+                 "write one line per timed step to this file: step, its wall time in us (the step alone, not the "
+                 "observers' sample after it), 1 if the observers sampled it, then per "
                  "thread (2 or more threads) its time in the pair loop and its wait at the barrier after it, in us "
                  "(what a window's means hide; the speed printed then includes the trace's own cost)");
   CLI11_PARSE(app, argc, argv);
