@@ -12,6 +12,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <memory>
+#include <vector>
 
 #include "wetgran/engine/packing.hpp"
 #include "wetgran/engine/simulation.hpp"
@@ -93,10 +94,14 @@ int main(int argc, char** argv) {
   for (long s = 0; s < steps; ++s) {
     // As a run does: only the steps that are sampled record the pairs' force parts.
     const bool sampled = sim.strain_after_step() >= samples * every;
+    std::vector<ThreadedPairLoop::ThreadTime> before;
+    std::chrono::steady_clock::time_point started;
     if (trace) {
-      const auto before = sim.pair_loop_thread_times();
-      const auto started = std::chrono::steady_clock::now();
-      sim.step(sampled ? ForceParts::record : ForceParts::skip);
+      before = sim.pair_loop_thread_times();
+      started = std::chrono::steady_clock::now();
+    }
+    sim.step(sampled ? ForceParts::record : ForceParts::skip);
+    if (trace) {
       const double us = 1e6 * std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
       fmt::print(trace.get(), "{} {:.2f} {:d}", s, us, sampled ? 1 : 0);
       const auto after = sim.pair_loop_thread_times();
@@ -105,8 +110,6 @@ int main(int argc, char** argv) {
         fmt::print(trace.get(), " {:.2f} {:.2f}", 1e6 * (after[u].pairs - b.pairs), 1e6 * (after[u].wait - b.wait));
       }
       fmt::print(trace.get(), "\n");
-    } else {
-      sim.step(sampled ? ForceParts::record : ForceParts::skip);
     }
     if (sampled) {
       (void)observers.sample(sim, row++, sim.events().ended);
