@@ -8,6 +8,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdint>
 #include <limits>
@@ -131,13 +132,19 @@ void check_case(const Case& c, std::uint64_t seed, bool ordered = false) {
                              << extra[0].second << ")";
   EXPECT_GT(o.within.size(), 0u);
 
-  // On several threads (each scans a block of grains) the list is the same, pair for pair.
-  for (int threads : {2, 3}) {
-    PairIndices threaded;
-    find_pairs(r, cell, c.radius, threaded, threads);
-    EXPECT_EQ(threaded.i, found.i) << threads << " threads";
-    EXPECT_EQ(threaded.j, found.j) << threads << " threads";
-  }
+  // On several threads (each scans a block of grains) the list is the same, pair for pair,
+  // with the blocks cut at equal grain counts, at equal shares of the list's own pairs, or at
+  // shares of lists that put every cut at the first or past the last grain.
+  const std::vector<std::uint32_t> at_first(found.i.size(), 0u), past_last(7, static_cast<std::uint32_t>(r.size() + 5));
+  const std::vector<std::uint32_t> own_i = found.i;
+  const std::array<const std::vector<std::uint32_t>*, 4> cuts = {nullptr, &own_i, &at_first, &past_last};
+  for (int threads : {2, 3})
+    for (std::size_t cut = 0; cut < cuts.size(); ++cut) {
+      PairIndices threaded;
+      find_pairs(r, cell, c.radius, threaded, threads, cuts[cut]);
+      EXPECT_EQ(threaded.i, found.i) << threads << " threads, cut " << cut;
+      EXPECT_EQ(threaded.j, found.j) << threads << " threads, cut " << cut;
+    }
 }
 
 TEST(CellListOracle, MatchesBruteForceAtSeveralOffsets) {

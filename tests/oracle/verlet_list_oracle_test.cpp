@@ -110,8 +110,10 @@ TEST(VerletListOracle, BuildFindsExactlyThePairsWithinTheListRadius) {
 }
 
 // Rebuild after random moves: surviving pairs keep all their history fields, new pairs start
-// empty, and lost_history counts exactly the old pairs with history (flags != 0) that left.
-TEST(VerletListOracle, RebuildCarriesHistoryAndCountsLostPairs) {
+// empty (the store reuses the arrays of the list before, full of old history), and lost_history
+// counts exactly the old pairs with history (flags != 0) that left; on 1, 2 and 3 threads.
+void rebuild_carries_history_and_counts_lost_pairs(int threads) {
+  SCOPED_TRACE(::testing::Message() << threads << " threads");
   std::mt19937_64 rng(8);
   std::uniform_real_distribution<double> u(0.0, 1.0);
   std::normal_distribution<double> g(0.0, 1.0);
@@ -120,7 +122,7 @@ TEST(VerletListOracle, RebuildCarriesHistoryAndCountsLostPairs) {
   Particles grains = random_grains(350, cell, rng);
   VerletList list(1.1, 0.1);
   PairStore pairs;
-  list.build(grains, cell, 0.0, pairs);
+  list.build(grains, cell, 0.0, pairs, threads);
 
   long expected_lost = 0;
   for (int round = 0; round < 4; ++round) {
@@ -145,7 +147,7 @@ TEST(VerletListOracle, RebuildCarriesHistoryAndCountsLostPairs) {
       grains.position[a] += 0.17 * Vec3{g(rng), g(rng), g(rng)};
       cell.wrap(grains.position[a], grains.velocity[a]);
     }
-    list.build(grains, cell, 1.0 + round, pairs);
+    list.build(grains, cell, 1.0 + round, pairs, threads);
     const std::set<Key> now = keys(pairs);
     ASSERT_EQ(now, pairs_within(grains, cell, list.radius()));
     std::size_t carried = 0, fresh = 0;
@@ -169,10 +171,15 @@ TEST(VerletListOracle, RebuildCarriesHistoryAndCountsLostPairs) {
   EXPECT_EQ(list.builds(), 5);
 }
 
+TEST(VerletListOracle, RebuildCarriesHistoryAndCountsLostPairs) {
+  for (int threads : {1, 2, 3}) rebuild_carries_history_and_counts_lost_pairs(threads);
+}
+
 // carry_history on hand-made stores: interleaved keys, pairs only in the old list, pairs only in
-// the new one.
+// the new one, stale history in the new store's arrays; on 1 to 7 threads (ranges of one pair,
+// and empty ones), and with an empty new or old list.
 TEST(VerletListOracle, CarryHistoryByHand) {
-  PairStore old_pairs, pairs;
+  PairStore old_pairs;
   const std::vector<Key> old_keys = {{0, 1}, {0, 5}, {1, 2}, {2, 3}, {4, 9}, {7, 8}};
   old_pairs.resize(old_keys.size());
   for (std::size_t k = 0; k < old_keys.size(); ++k) {
@@ -183,21 +190,33 @@ TEST(VerletListOracle, CarryHistoryByHand) {
     old_pairs.contact_birth[k] = 10.0 + k;
   }
   const std::vector<Key> new_keys = {{0, 2}, {0, 5}, {1, 3}, {2, 3}, {5, 6}, {7, 8}};
-  pairs.resize(new_keys.size());
-  for (std::size_t k = 0; k < new_keys.size(); ++k) {
-    pairs.i[k] = new_keys[k].first;
-    pairs.j[k] = new_keys[k].second;
-  }
-  // Lost with history: (0, 1), (4, 9); (1, 2) is gone but had none.
-  EXPECT_EQ(carry_history(old_pairs, pairs), 2u);
-  EXPECT_EQ(pairs.tangential_force[1], (Vec3{1.0, 2.0, 3.0}));  // (0, 5) from old index 1
-  EXPECT_EQ(pairs.contact_birth[1], 11.0);
-  EXPECT_EQ(pairs.tangential_force[3], (Vec3{3.0, 2.0, 3.0}));  // (2, 3) from old index 3
-  EXPECT_EQ(pairs.tangential_force[5], (Vec3{5.0, 2.0, 3.0}));  // (7, 8) from old index 5
-  EXPECT_EQ(pairs.flags[5], PairFlag::touching);
-  for (std::size_t k : {0u, 2u, 4u}) {
-    EXPECT_EQ(pairs.flags[k], 0);
-    EXPECT_EQ(pairs.tangential_force[k], Vec3{});
+  for (int threads = 1; threads <= 7; ++threads) {
+    SCOPED_TRACE(::testing::Message() << threads << " threads");
+    PairStore pairs;
+    pairs.resize(new_keys.size());
+    for (std::size_t k = 0; k < new_keys.size(); ++k) {
+      pairs.i[k] = new_keys[k].first;
+      pairs.j[k] = new_keys[k].second;
+      pairs.flags[k] = PairFlag::touching;  // stale: must be overwritten
+      pairs.tangential_force[k] = {-7.0, -7.0, -7.0};
+      pairs.capillary[k] = -7.0;
+    }
+    // Lost with history: (0, 1), (4, 9); (1, 2) is gone but had none.
+    EXPECT_EQ(carry_history(old_pairs, pairs, threads), 2u);
+    EXPECT_EQ(pairs.tangential_force[1], (Vec3{1.0, 2.0, 3.0}));  // (0, 5) from old index 1
+    EXPECT_EQ(pairs.contact_birth[1], 11.0);
+    EXPECT_EQ(pairs.tangential_force[3], (Vec3{3.0, 2.0, 3.0}));  // (2, 3) from old index 3
+    EXPECT_EQ(pairs.tangential_force[5], (Vec3{5.0, 2.0, 3.0}));  // (7, 8) from old index 5
+    EXPECT_EQ(pairs.flags[5], PairFlag::touching);
+    for (std::size_t k : {0u, 2u, 4u}) {
+      EXPECT_EQ(pairs.flags[k], 0);
+      EXPECT_EQ(pairs.tangential_force[k], Vec3{});
+      EXPECT_EQ(pairs.capillary[k], 0.0);
+    }
+    PairStore none;
+    EXPECT_EQ(carry_history(old_pairs, none, threads), 5u);  // every old pair with history lost
+    EXPECT_EQ(carry_history(none, pairs, threads), 0u);
+    for (std::size_t k = 0; k < pairs.size(); ++k) EXPECT_FALSE(pairs.has_history(k));
   }
 }
 

@@ -127,10 +127,11 @@ class ThreadedPairLoop {
             if (d.with_torque) grains.torque[d.grain] += d.torque;
           }
       block_work(g0, g1, t);
-      // The balance weighs all of a thread's work in the region but its waits: the owners' sums
-      // of deferred shares come after the barrier.
+      // The balance weighs the pairs alone: the work after the barrier (an owner's sums of the
+      // earlier threads' shares, the closing kick) cannot move to another thread, and weighing it
+      // would only end the pairs of the thread that has more of it earlier, to wait at the barrier.
       own.window_pairs += static_cast<double>(end - begin);
-      own.window_seconds += pair_seconds + std::chrono::duration<double>(std::chrono::steady_clock::now() - resumed).count();
+      own.window_seconds += pair_seconds;
       // The virial in the one-thread loop's order: the last thread's stretches first. Each
       // thread takes over the sum from the next one (T - 1 waits for nobody, and 0 comes last).
       while (std::atomic_ref<int>(virial_turn_).load(std::memory_order_acquire) != static_cast<int>(t))

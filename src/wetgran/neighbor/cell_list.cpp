@@ -30,7 +30,7 @@ int wrap_once(int b, int count) { return b < 0 ? b + count : (b >= count ? b - c
 }  // namespace
 
 void find_pairs(const std::vector<Vec3>& position, const LeesEdwardsCell& cell, double radius,
-                PairIndices& out, int threads) {
+                PairIndices& out, int threads, const std::vector<std::uint32_t>* like) {
   out.i.clear();
   out.j.clear();
   const int nx = static_cast<int>(std::floor(cell.L1() / radius));
@@ -117,7 +117,14 @@ void find_pairs(const std::vector<Vec3>& position, const LeesEdwardsCell& cell, 
     team = static_cast<std::size_t>(omp_get_num_threads());
     part[t].i.clear();
     part[t].j.clear();
-    scan(static_cast<std::uint32_t>(n * t / team), static_cast<std::uint32_t>(n * (t + 1) / team), part[t]);
+    // Block t's first grain: at an equal share of `like`'s pairs (any cut gives the same list).
+    const auto first = [&](std::size_t u) -> std::uint32_t {
+      if (u == 0) return 0;
+      if (u >= team) return n;
+      if (like == nullptr || like->empty()) return static_cast<std::uint32_t>(n * u / team);
+      return std::min(n, (*like)[like->size() * u / team]);
+    };
+    scan(first(t), std::max(first(t), first(t + 1)), part[t]);
   }
   for (std::size_t t = 0; t < team; ++t) {
     out.i.insert(out.i.end(), part[t].i.begin(), part[t].i.end());

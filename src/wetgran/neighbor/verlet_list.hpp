@@ -139,7 +139,10 @@ inline double VerletList::track(const Particles& grains, const LeesEdwardsCell& 
 }
 
 /// Carry the history of pairs present in both lists from `old_pairs` into `pairs`, whose (i, j)
-/// are already set, sorted; returns the number of pairs with history absent from the new list.
-std::size_t carry_history(const PairStore& old_pairs, PairStore& pairs);
+/// are already set, sorted, and clear it for the others: every history array of `pairs` is
+/// written. Returns the number of pairs with history absent from the new list. On `threads`
+/// threads, each on a range of the new list merged with its span of the old one: the same store
+/// and count on any count.
+std::size_t carry_history(const PairStore& old_pairs, PairStore& pairs, int threads = 1);
 
 }  // namespace wetgran

@@ -42,11 +42,6 @@ struct PairStore {
     for_each_array([n](auto& v) { v.resize(n); });
   }
 
-  /// n pairs with every value zero, as resize(n) on an empty store gives, in the same memory.
-  void clear_to(std::size_t n) {
-    for_each_array([n](auto& v) { v.assign(n, {}); });
-  }
-
   [[nodiscard]] bool has_history(std::size_t k) const { return flags[k] != 0; }
 };
 
