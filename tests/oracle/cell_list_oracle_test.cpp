@@ -14,6 +14,7 @@
 #include <limits>
 #include <random>
 #include <set>
+#include <span>
 #include <string>
 #include <tuple>
 #include <utility>
@@ -136,8 +137,8 @@ void check_case(const Case& c, std::uint64_t seed, bool ordered = false) {
   // with the blocks cut at equal grain counts, at equal shares of the list's own pairs, or at
   // shares of lists that put every cut at the first or past the last grain.
   const std::vector<std::uint32_t> at_first(found.i.size(), 0u), past_last(7, static_cast<std::uint32_t>(r.size() + 5));
-  const std::vector<std::uint32_t> own_i = found.i;
-  const std::array<const std::vector<std::uint32_t>*, 4> cuts = {nullptr, &own_i, &at_first, &past_last};
+  const std::array<std::span<const std::uint32_t>, 4> cuts = {std::span<const std::uint32_t>{}, found.i, at_first,
+                                                               past_last};
   for (int threads : {2, 3})
     for (std::size_t cut = 0; cut < cuts.size(); ++cut) {
       PairIndices threaded;

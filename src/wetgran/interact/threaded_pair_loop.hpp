@@ -127,9 +127,9 @@ class ThreadedPairLoop {
             if (d.with_torque) grains.torque[d.grain] += d.torque;
           }
       block_work(g0, g1, t);
-      // The balance weighs the pairs alone: the work after the barrier (an owner's sums of the
-      // earlier threads' shares, the closing kick) cannot move to another thread, and weighing it
-      // would only end the pairs of the thread that has more of it earlier, to wait at the barrier.
+      // The balance weighs the pairs alone. The work after the barrier (an owner's sums of the
+      // earlier threads' shares, the closing kick) cannot move to another thread: weighing it
+      // would give the thread with more of it fewer pairs, and so a wait at the barrier.
       own.window_pairs += static_cast<double>(end - begin);
       own.window_seconds += pair_seconds;
       // The virial in the one-thread loop's order: the last thread's stretches first. Each

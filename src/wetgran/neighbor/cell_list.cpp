@@ -30,7 +30,7 @@ int wrap_once(int b, int count) { return b < 0 ? b + count : (b >= count ? b - c
 }  // namespace
 
 void find_pairs(const std::vector<Vec3>& position, const LeesEdwardsCell& cell, double radius,
-                PairIndices& out, int threads, const std::vector<std::uint32_t>* like) {
+                PairIndices& out, int threads, std::span<const std::uint32_t> like) {
   out.i.clear();
   out.j.clear();
   const int nx = static_cast<int>(std::floor(cell.L1() / radius));
@@ -121,10 +121,10 @@ void find_pairs(const std::vector<Vec3>& position, const LeesEdwardsCell& cell, 
     const auto first = [&](std::size_t u) -> std::uint32_t {
       if (u == 0) return 0;
       if (u >= team) return n;
-      if (like == nullptr || like->empty()) return static_cast<std::uint32_t>(n * u / team);
-      return std::min(n, (*like)[like->size() * u / team]);
+      if (like.empty()) return static_cast<std::uint32_t>(n * u / team);
+      return std::min(n, like[like.size() * u / team]);
     };
-    scan(first(t), std::max(first(t), first(t + 1)), part[t]);
+    scan(first(t), first(t + 1), part[t]);  // like is sorted: the blocks follow each other
   }
   for (std::size_t t = 0; t < team; ++t) {
     out.i.insert(out.i.end(), part[t].i.begin(), part[t].i.end());

@@ -3,6 +3,7 @@
 // Lees-Edwards images (for rows of bins across the faces normal to 2, the bins scanned along x are
 // shifted by the image offset).
 #include <cstdint>
+#include <span>
 #include <vector>
 
 #include "wetgran/cell/lees_edwards_cell.hpp"
@@ -17,10 +18,10 @@ struct PairIndices {
 /// All pairs (i < j) whose nearest-image distance is below radius, sorted by (i, j).
 /// Uses bins of size >= radius; falls back to an all-pairs search when the cell is too small to
 /// hold three bins in some direction. Requires radius < min(L1, L2, L3)/2. On several threads
-/// the list is the same. `like`, if given, is the sorted i of a list like the one to find (the
+/// the list is the same. `like`, if not empty, is the sorted i of a list like the one to find (the
 /// previous build's): the threads' blocks of grains are then cut at equal shares of its pairs,
 /// not of the grains (the first block holds the pairs across both of its faces, the last none).
 void find_pairs(const std::vector<Vec3>& position, const LeesEdwardsCell& cell, double radius,
-                PairIndices& out, int threads = 1, const std::vector<std::uint32_t>* like = nullptr);
+                PairIndices& out, int threads = 1, std::span<const std::uint32_t> like = {});
 
 }  // namespace wetgran

@@ -75,7 +75,7 @@ std::size_t carry_history(const PairStore& old_pairs, PairStore& pairs, int thre
 
 void VerletList::build(const Particles& grains, const LeesEdwardsCell& cell, double time,
                        PairStore& pairs, int threads) {
-  find_pairs(grains.position, cell, radius(), scratch_, threads, &pairs.i);
+  find_pairs(grains.position, cell, radius(), scratch_, threads, pairs.i);
   // The new list goes into the previous build's arrays (fresh ones would cost a page fault per
   // 4 KiB at every rebuild): (i, j) swapped in from the search's (refilled at the next build),
   // the other arrays sized, then every one of them written by carry_history.
